@@ -1,0 +1,8 @@
+/* The headless runner `partus`: one function per subcommand. */
+#ifndef PARTUS_CLI_H
+#define PARTUS_CLI_H
+
+int cli_run(int argc, char **argv);
+int cli_check(int argc, char **argv);
+
+#endif

@@ -1,0 +1,39 @@
+/* partus: run, check (headless). */
+#include "cli.h"
+#include "partus/partus.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: partus run SCENARIO.json [--duration S] [--out DIR] [--sample-hz N]\n"
+            "       partus check SCENARIO.json...\n"
+            "       partus --version\n"
+            "\n"
+            "run    steps the scenario headless and writes DIR/metrics.csv and DIR/summary.json\n"
+            "       (DIR defaults to out/NAME); nothing is written when the scenario is invalid\n"
+            "check  validates scenarios and prints every problem found, one per line\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    if (strcmp(argv[1], "run") == 0) return cli_run(argc - 1, argv + 1);
+    if (strcmp(argv[1], "check") == 0) return cli_check(argc - 1, argv + 1);
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("partus %s\n", pt_version());
+        return 0;
+    }
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        usage(stdout);
+        return 0;
+    }
+    fprintf(stderr, "partus: unknown command '%s'\n", argv[1]);
+    usage(stderr);
+    return 2;
+}

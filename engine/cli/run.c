@@ -1,0 +1,192 @@
+/* partus run: step a scenario headless; write metrics.csv and summary.json.
+ * Files are written under temporary names and renamed into place only when the run has
+ * finished, so a failed run leaves nothing partial behind. */
+#include "cli.h"
+#include "partus/partus.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+typedef struct {
+    const char *scenario;
+    const char *out;
+    double duration;    /* < 0: the scenario's own */
+    double sample_hz;
+} run_options;
+
+static int parse_options(int argc, char **argv, run_options *o)
+{
+    o->scenario = NULL;
+    o->out = NULL;
+    o->duration = -1;
+    o->sample_hz = 100;
+    for (int i = 1; i < argc; i++) {
+        char *end;
+        if (strcmp(argv[i], "--duration") == 0 && i + 1 < argc) {
+            o->duration = strtod(argv[++i], &end);
+            if (*end || !(o->duration > 0) || o->duration > 1e6) {
+                fprintf(stderr, "partus run: --duration takes seconds, more than 0 and at most 1e6\n");
+                return -1;
+            }
+        } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+            o->out = argv[++i];
+        } else if (strcmp(argv[i], "--sample-hz") == 0 && i + 1 < argc) {
+            o->sample_hz = strtod(argv[++i], &end);
+            if (*end || !(o->sample_hz > 0) || o->sample_hz > 1e5) {
+                fprintf(stderr, "partus run: --sample-hz takes a rate in Hz, more than 0 and at most 1e5\n");
+                return -1;
+            }
+        } else if (argv[i][0] == '-') {
+            fprintf(stderr, "partus run: unknown option '%s'\n", argv[i]);
+            return -1;
+        } else if (!o->scenario) {
+            o->scenario = argv[i];
+        } else {
+            fprintf(stderr, "partus run: one scenario at a time ('%s' is extra)\n", argv[i]);
+            return -1;
+        }
+    }
+    if (!o->scenario) {
+        fprintf(stderr, "usage: partus run SCENARIO.json [--duration S] [--out DIR] [--sample-hz N]\n");
+        return -1;
+    }
+    return 0;
+}
+
+static int make_dirs(const char *path)
+{
+    char p[1024];
+    snprintf(p, sizeof p, "%s", path);
+    for (char *c = p + 1; *c; c++) {
+        if (*c != '/') continue;
+        *c = 0;
+        if (mkdir(p, 0755) < 0 && errno != EEXIST) return -1;
+        *c = '/';
+    }
+    return mkdir(p, 0755) < 0 && errno != EEXIST ? -1 : 0;
+}
+
+static void csv_header(FILE *f, const pt_model *m)
+{
+    fprintf(f, "time_s");
+    for (int b = 0; b < m->nbody; b++)
+        fprintf(f, ",%1$s_x_m,%1$s_y_m,%1$s_z_m,%1$s_qx,%1$s_qy,%1$s_qz,%1$s_qw", m->body_name[b]);
+    if (m->neck_bushing >= 0)
+        fprintf(f, ",neck_flexion_deg,neck_axial_rotation_deg,neck_lateral_bending_deg,"
+                   "neck_torque_bend_nm,neck_torque_twist_nm,neck_torque_lateral_nm,"
+                   "neck_force_x_n,neck_force_y_n,neck_force_z_n,neck_stretch_m");
+    fprintf(f, ",kinetic_energy_j\n");
+}
+
+static void csv_row(FILE *f, const pt_model *m, const pt_data *d)
+{
+    pt_metrics_t x;
+    pt_metrics(m, d, &x);
+    fprintf(f, "%.6f", d->time);
+    for (int b = 0; b < m->nbody; b++) {
+        double p[3], q[4];
+        pt_body_pose(m, d, b, p, q);
+        fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", p[0], p[1], p[2], q[0], q[1], q[2], q[3]);
+    }
+    if (m->neck_bushing >= 0)
+        fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", x.neck_flexion / PT_DEG,
+                x.neck_axial / PT_DEG, x.neck_lateral / PT_DEG, x.neck_torque[0], x.neck_torque[1],
+                x.neck_torque[2], x.neck_force[0], x.neck_force[1], x.neck_force[2], x.neck_stretch);
+    fprintf(f, ",%.9g\n", x.kinetic_energy);
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int write_summary(const char *path, const pt_model *m, const pt_data *d, const char *scenario,
+                         double wall)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) return -1;
+    pt_metrics_t x;
+    pt_metrics(m, d, &x);
+    fprintf(f, "{\n  \"scenario\": \"%s\",\n  \"scenario_file\": \"%s\",\n  \"partus_version\": \"%s\",\n",
+            m->name, scenario, pt_version());
+    fprintf(f, "  \"time_step_s\": %g,\n  \"simulated_s\": %.6f,\n  \"steps\": %lld,\n", m->dt, d->time,
+            (long long)d->nstep);
+    fprintf(f, "  \"wall_s\": %.6f,\n  \"real_time_factor\": %.3f,\n", wall, wall > 0 ? d->time / wall : 0.0);
+    fprintf(f, "  \"warnings\": %lld,\n  \"state_hash\": \"%016llx\",\n", (long long)d->warnings,
+            (unsigned long long)pt_state_hash(m, d));
+    fprintf(f, "  \"final\": {\"neck_flexion_deg\": %.6g, \"neck_axial_rotation_deg\": %.6g, "
+               "\"neck_lateral_bending_deg\": %.6g, \"kinetic_energy_j\": %.6g}\n}\n",
+            x.neck_flexion / PT_DEG, x.neck_axial / PT_DEG, x.neck_lateral / PT_DEG, x.kinetic_energy);
+    return fclose(f);
+}
+
+int cli_run(int argc, char **argv)
+{
+    run_options o;
+    if (parse_options(argc, argv, &o) < 0) return 2;
+    char err[8192];
+    pt_spec *s = pt_spec_load(o.scenario, err, sizeof err);
+    pt_model *m = s ? pt_compile(s, err, sizeof err) : NULL;
+    if (!m) {
+        fprintf(stderr, "partus run: %s is invalid:\n%s\n", o.scenario, err);
+        pt_spec_free(s);
+        return 1;
+    }
+    double duration = o.duration > 0 ? o.duration : pt_spec_duration(s);
+    pt_spec_free(s);
+    if (!(duration > 0)) {
+        fprintf(stderr, "partus run: %s gives no duration_s; pass --duration S\n", o.scenario);
+        pt_model_free(m);
+        return 2;
+    }
+    char dir[1024], csv[1100], csv_tmp[1110], sum[1100], sum_tmp[1110];
+    snprintf(dir, sizeof dir, "%s", o.out ? o.out : "out");
+    if (!o.out) snprintf(dir, sizeof dir, "out/%s", m->name);
+    snprintf(csv, sizeof csv, "%s/metrics.csv", dir);
+    snprintf(sum, sizeof sum, "%s/summary.json", dir);
+    snprintf(csv_tmp, sizeof csv_tmp, "%s.partial", csv);
+    snprintf(sum_tmp, sizeof sum_tmp, "%s.partial", sum);
+    pt_data *d = pt_data_create(m);
+    FILE *f = NULL;
+    int rc = 1;
+    if (!d) { fprintf(stderr, "partus run: out of memory\n"); goto done; }
+    if (make_dirs(dir) < 0 || !(f = fopen(csv_tmp, "w"))) {
+        fprintf(stderr, "partus run: cannot write in %s: %s\n", dir, strerror(errno));
+        goto done;
+    }
+    csv_header(f, m);
+    long long nsteps = (long long)(duration / m->dt + 0.5);
+    long long every = (long long)(1.0 / (o.sample_hz * m->dt) + 0.5);
+    if (every < 1) every = 1;
+    double t0 = now_s();
+    csv_row(f, m, d);
+    for (long long i = 1; i <= nsteps; i++) {
+        pt_step(m, d);
+        if (i % every == 0 || i == nsteps) csv_row(f, m, d);
+    }
+    double wall = now_s() - t0;
+    if (fclose(f) != 0) { f = NULL; fprintf(stderr, "partus run: writing %s failed\n", csv_tmp); goto done; }
+    f = NULL;
+    if (write_summary(sum_tmp, m, d, o.scenario, wall) != 0 || rename(csv_tmp, csv) != 0 || rename(sum_tmp, sum) != 0) {
+        fprintf(stderr, "partus run: cannot write results in %s: %s\n", dir, strerror(errno));
+        goto done;
+    }
+    printf("%s: %.3f s simulated in %.3f s (real-time factor %.1f), %lld warnings\n  %s\n  %s\n", m->name,
+           d->time, wall, wall > 0 ? d->time / wall : 0.0, (long long)d->warnings, csv, sum);
+    rc = 0;
+done:
+    if (f) fclose(f);
+    if (rc) {
+        remove(csv_tmp);
+        remove(sum_tmp);
+    }
+    pt_data_free(d);
+    pt_model_free(m);
+    return rc;
+}

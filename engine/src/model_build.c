@@ -1,0 +1,83 @@
+#include "model_build.h"
+#include "bushing_fields.h"
+#include "state_fields.h"
+#include "rigid_system.h"
+#include "partus/param.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void describe(pt_param_info *p, const char *owner, const char *key, const char *unit,
+                     double min, double max, double scale, int slot, const char *doc)
+{
+    snprintf(p->path, sizeof p->path, "%s.%s", owner, key);
+    snprintf(p->unit, sizeof p->unit, "%s", unit);
+    p->min = min;
+    p->max = max;
+    p->scale = scale;
+    p->slot = slot;
+    snprintf(p->doc, sizeof p->doc, "%s", doc);
+}
+
+int model_build_params(pt_model *m, const double *bushing_p)
+{
+    int runtime_fields = 0;
+    for (int i = 0; i < pt_bushing_nfields; i++) runtime_fields += pt_bushing_fields[i].runtime;
+    m->nslot = m->nbushing * PT_BUSHING_NPARAM + 2 * m->nbody;
+    m->nparam = m->nbushing * runtime_fields + 2 * m->nbody;
+    m->param_info = calloc((size_t)m->nparam, sizeof *m->param_info);
+    m->param_default = calloc((size_t)m->nslot, sizeof(double));
+    if (!m->param_info || !m->param_default) return -1;
+    int np = 0;
+    for (int b = 0; b < m->nbushing; b++) {
+        m->bushing_param_adr[b] = b * PT_BUSHING_NPARAM;
+        memcpy(&m->param_default[m->bushing_param_adr[b]], bushing_p + b * PT_BUSHING_NPARAM,
+               sizeof(double) * PT_BUSHING_NPARAM);
+        for (int i = 0; i < pt_bushing_nfields; i++) {
+            const bushing_field *f = &pt_bushing_fields[i];
+            if (!f->runtime) continue;
+            describe(&m->param_info[np++], m->bushing_name[b], f->key, f->unit, f->min, f->max,
+                     f->scale, m->bushing_param_adr[b] + f->param, f->doc);
+        }
+    }
+    for (int i = 0; i < m->nbody; i++) {
+        int slot = m->nbushing * PT_BUSHING_NPARAM + 2 * i;
+        m->body_param_adr[i] = slot;
+        m->param_default[slot] = m->body_lin_damp[i];
+        m->param_default[slot + 1] = m->body_rot_damp[i];
+        describe(&m->param_info[np++], m->body_name[i], "linear_damping_ns_per_m", "N s/m", 0, 1e6, 1.0,
+                 slot, "damping of the body's velocity");
+        describe(&m->param_info[np++], m->body_name[i], "rotational_damping_nms_per_deg", "N m s/deg", 0,
+                 1e4, 180.0 / PT_PI, slot + 1, "damping of the body's angular velocity");
+    }
+    return 0;
+}
+
+static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *c = p;
+    for (size_t i = 0; i < n; i++) {
+        h ^= c[i];
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
+void model_build_layout(pt_model *m)
+{
+    uint64_t h = 1469598103934665603ULL;
+#define HASH_FIELD(type, name, count)                  \
+    {                                                  \
+        long long c_ = (long long)(count);             \
+        h = fnv1a(h, #name, sizeof #name);             \
+        h = fnv1a(h, &c_, sizeof c_);                  \
+        h = fnv1a(h, #type, sizeof #type);             \
+    }
+    PT_STATE_SCALARS(HASH_FIELD)
+    PT_STATE_ARRAYS(HASH_FIELD)
+#undef HASH_FIELD
+    m->layout_hash = h;
+    /* rollback copy of the state plus the rigid-body system, each 64-byte aligned */
+    m->arena_size = (pt_state_bytes(m) + 64) + rigid_system_bytes(m) + 256;
+}

@@ -1,0 +1,62 @@
+/* The parsed, validated scenario (the definition of pt_spec). Values are SI. */
+#ifndef PARTUS_SPEC_INTERNAL_H
+#define PARTUS_SPEC_INTERNAL_H
+
+#include "partus/model.h"
+#include "spec_read.h"
+
+#define PT_SPEC_MAX_BODY 16
+#define PT_SPEC_MAX_LOAD 32
+
+typedef struct {
+    char name[PT_NAME_LEN];
+    double mass;
+    double inertia[3];      /* principal moments, kg m^2; computed from the shape when absent */
+    int inertia_given;
+    double lin_damp, rot_damp;
+    double pos[3];          /* body frame origin, m */
+    double quat[4];
+    double com[3];          /* centre of mass in the body frame */
+    double vel[3], angvel[3];
+    int fixed;
+    int shape;
+    double size[3];
+} spec_body;
+
+typedef struct {
+    int model;              /* enum ptt_neck */
+    char preset[64];
+    char parent[PT_NAME_LEN], child[PT_NAME_LEN];
+    double parent_anchor[3];/* neck base in the trunk frame, m */
+    double child_anchor[3]; /* neck top (foramen magnum) in the head frame, m */
+    double length;          /* m */
+    int distance;           /* translation as one distance spring (NM01/NM02) */
+    double p[PT_BUSHING_NPARAM];       /* SI; NM04: the upper bushing */
+    double p_lower[PT_BUSHING_NPARAM]; /* NM04: the lower bushing */
+    double middle_mass, middle_radius;
+} spec_neck;
+
+typedef struct {
+    char body[PT_NAME_LEN];
+    int frame_neck;         /* 1: axes of the neck's trunk anchor, 0: world */
+    double force[3], torque[3];
+    double start, end;
+} spec_load;
+
+struct pt_spec {
+    char name[64];
+    double dt, duration;
+    double gravity[3];
+    int nbody;
+    spec_body body[PT_SPEC_MAX_BODY];
+    int has_neck;
+    spec_neck neck;
+    int nload;
+    spec_load load[PT_SPEC_MAX_LOAD];
+    char data_dir[512];
+};
+
+/* Reads the "neck" section (with its preset) into spec->neck. */
+void spec_read_neck(json_t *neck, const char *data_dir, pt_spec *spec, spec_errors *e);
+
+#endif
