@@ -104,7 +104,11 @@ static void read_shape(json_t *s, const char *path, spec_body *b, spec_errors *e
     spec_path_key(p, sizeof p, path, "type");
     if (b->shape == PT_SHAPE_NONE)
         spec_errorf(e, p, "'%s' is not a shape; use sphere, ellipsoid, box, capsule or cylinder", type);
-    spec_vec3(s, "size_m", path, "m", 1e-4, 2.0, NULL, 1, b->size, e);
+    if (spec_vec3(s, "size_m", path, "m", 0, 2.0, NULL, 1, b->size, e) == 1 && !(b->size[0] > 0)) {
+        char ps[256];
+        spec_path_key(ps, sizeof ps, path, "size_m");
+        spec_errorf(e, ps, "the first size (radius or half-extent x) must be more than 0 m");
+    }
 }
 
 static void read_body(json_t *o, const char *path, spec_body *b, spec_errors *e)

@@ -129,7 +129,7 @@ int spec_string(json_t *obj, const char *key, const char *path, const char *def,
     char p[256];
     spec_path_key(p, sizeof p, path, key);
     json_t *v = obj ? json_object_get(obj, key) : NULL;
-    snprintf(out, outsz, "%s", def ? def : "");
+    if (out != def) snprintf(out, outsz, "%s", def ? def : "");
     if (!v) {
         if (!required) return 0;
         spec_errorf(e, p, "missing; a string is required");
