@@ -119,7 +119,8 @@ static void read_body(json_t *o, const char *path, spec_body *b, spec_errors *e)
     spec_string(o, "name", path, "", 1, b->name, sizeof b->name, e);
     spec_number(o, "mass_kg", path, "kg", 1e-3, 1e3, 1.0, 1, &b->mass, e);
     static const double zero[3] = {0, 0, 0};
-    b->inertia_given = spec_vec3(o, "inertia_kg_m2", path, "kg m^2", 1e-9, 1e3, zero, 0, b->inertia, e) == 1;
+    int inertia = spec_vec3(o, "inertia_kg_m2", path, "kg m^2", 1e-9, 1e3, zero, 0, b->inertia, e);
+    b->inertia_given = inertia != 0; /* given, or given wrongly (already reported) */
     spec_number(o, "linear_damping_ns_per_m", path, "N s/m", 0, 1e6, 0, 0, &b->lin_damp, e);
     double rd;
     spec_number(o, "rotational_damping_nms_per_deg", path, "N m s/deg", 0, 1e4, 0, 0, &rd, e);

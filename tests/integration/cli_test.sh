@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The headless runner as a user runs it: partus check and partus run on real files.
+set -u
+cd "$PARTUS_ROOT"
+partus="$PARTUS_BUILD/partus"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass() { echo "PASS cli/$1"; }
+fail() { echo "FAIL cli/$1: $2"; }
+
+# check: a valid scenario
+if out=$("$partus" check assets/scenarios/neck-bench.json 2>&1) && [[ $out == *"ok (2 bodies, 1 bushings"* ]]; then
+  pass check_valid; else fail check_valid "$out"; fi
+
+# check: every problem of a broken file at once, non-zero exit
+cat >"$tmp/bad.json" <<'JSON'
+{"time_step_s": -1, "bodies": [{"name": "trunk", "mass_kg": 1e9, "inertia_kg_m2": [1, 1, 1]}],
+ "neck": {"preset": "NM03-table-4.5", "k_lateral_nm_per_deg": "stiff"}}
+JSON
+out=$("$partus" check "$tmp/bad.json" 2>&1); rc=$?
+if [ $rc -eq 1 ] && [[ $out == *"time_step_s: -1 s is outside"* ]] && [[ $out == *"bodies[0].mass_kg: 1e+09 kg is outside the allowed range 0.001 to 1000 kg"* ]] \
+   && [[ $out == *"neck.k_lateral_nm_per_deg: is a string"* ]] && [[ $out == *"neck.child: 'head' is not a body"* ]]; then
+  pass check_reports_every_error; else fail check_reports_every_error "rc=$rc $out"; fi
+
+# check: not JSON, missing file
+printf '{"bodies": [' >"$tmp/trunc.json"
+out=$("$partus" check "$tmp/trunc.json" "$tmp/none.json" 2>&1); rc=$?
+if [ $rc -eq 1 ] && [[ $out == *"not valid JSON at line 1"* ]] && [[ $out == *"cannot open"* ]]; then
+  pass check_malformed_and_missing; else fail check_malformed_and_missing "rc=$rc $out"; fi
+
+# run: files with units in the header, a summary that parses, and the physics it should show
+out=$("$partus" run assets/scenarios/neck-bench.json --duration 8 --out "$tmp/run" 2>&1); rc=$?
+header=$(head -1 "$tmp/run/metrics.csv" 2>/dev/null)
+flex=$(awk -F, 'NR > 1 && $1 == "7.990000" { print $16 }' "$tmp/run/metrics.csv" 2>/dev/null)
+if [ $rc -eq 0 ] && [[ $header == time_s,*head_y_m*neck_flexion_deg* ]] \
+   && /usr/bin/python3 -c "import json,sys; d=json.load(open('$tmp/run/summary.json')); sys.exit(0 if d['steps']==8000 and d['warnings']==0 else 1)" \
+   && awk -v f="$flex" 'BEGIN { exit !(f > 19.9 && f < 20.01) }'; then
+  pass run_writes_metrics_and_summary; else fail run_writes_metrics_and_summary "rc=$rc flex=$flex $out"; fi
+if ls "$tmp/run" | grep -q partial; then fail run_leaves_no_partial_files "$(ls "$tmp/run")"; else pass run_leaves_no_partial_files; fi
+
+# run: an invalid scenario writes nothing
+out=$("$partus" run "$tmp/bad.json" --out "$tmp/badrun" 2>&1); rc=$?
+if [ $rc -ne 0 ] && [ ! -e "$tmp/badrun" ] && [[ $out == *"is invalid"* ]]; then
+  pass run_invalid_writes_nothing; else fail run_invalid_writes_nothing "rc=$rc $out"; fi
+
+# run: bad options and an unwritable output directory
+out=$("$partus" run assets/scenarios/neck-bench.json --duration -3 2>&1); rc=$?
+if [ $rc -eq 2 ] && [[ $out == *"--duration takes seconds"* ]]; then pass run_bad_option; else fail run_bad_option "rc=$rc $out"; fi
+touch "$tmp/file"
+out=$("$partus" run assets/scenarios/neck-bench.json --duration 0.1 --out "$tmp/file/sub" 2>&1); rc=$?
+if [ $rc -ne 0 ] && [[ $out == *"cannot write"* ]]; then pass run_unwritable_out; else fail run_unwritable_out "rc=$rc $out"; fi
+
+# the same run twice gives the same state hash (deterministic)
+"$partus" run assets/scenarios/neck-bench.json --duration 2 --out "$tmp/a" >/dev/null
+"$partus" run assets/scenarios/neck-bench.json --duration 2 --out "$tmp/b" >/dev/null
+ha=$(grep state_hash "$tmp/a/summary.json"); hb=$(grep state_hash "$tmp/b/summary.json")
+if [ -n "$ha" ] && [ "$ha" = "$hb" ]; then pass run_is_deterministic; else fail run_is_deterministic "$ha vs $hb"; fi
