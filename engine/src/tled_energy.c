@@ -1,0 +1,85 @@
+/* Energies, the Neo-Hookean stress as a plain function and per-element deformation gradients
+ * (used by the implicit solver, the tests and diagnostics; the step uses tled_forces.c). */
+#include "partus/tled.h"
+#include "tled_internal.h"
+
+#include <math.h>
+
+void ptu_tled_element_F(const pt_tled_model *m, int e, const double *u, double X[9], double g[4][3])
+{
+    const int ne = m->nelem;
+    for (int i = 0; i < 3; i++) {
+        g[3][i] = 0;
+        for (int a = 0; a < 3; a++) {
+            g[a][i] = m->dhdx[(3 * a + i) * ne + e];
+            g[3][i] -= g[a][i];
+        }
+    }
+    for (int k = 0; k < 9; k++) X[k] = (k % 4 == 0) ? 1.0 : 0.0;
+    int n3 = m->elem[3 * ne + e];
+    for (int a = 0; a < 3; a++) {
+        int na = m->elem[a * ne + e];
+        for (int i = 0; i < 3; i++) {
+            double d = u[3 * na + i] - u[3 * n3 + i];
+            for (int j = 0; j < 3; j++) X[3 * i + j] += d * g[a][j];
+        }
+    }
+}
+
+static double det3(const double X[9])
+{
+    return X[0] * (X[4] * X[8] - X[5] * X[7]) - X[1] * (X[3] * X[8] - X[5] * X[6]) + X[2] * (X[3] * X[7] - X[4] * X[6]);
+}
+
+void pt_tled_pk2(const pt_tled_material *mat, const double X[9], double S[9])
+{
+    double C[9];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) C[3 * i + j] = X[i] * X[j] + X[3 + i] * X[3 + j] + X[6 + i] * X[6 + j];
+    double J = det3(X);
+    double Ci[9];
+    double iJ2 = 1.0 / (J * J);
+    Ci[0] = (C[4] * C[8] - C[5] * C[7]) * iJ2;
+    Ci[1] = (C[2] * C[7] - C[1] * C[8]) * iJ2;
+    Ci[2] = (C[1] * C[5] - C[2] * C[4]) * iJ2;
+    Ci[4] = (C[0] * C[8] - C[2] * C[6]) * iJ2;
+    Ci[5] = (C[2] * C[3] - C[0] * C[5]) * iJ2;
+    Ci[8] = (C[0] * C[4] - C[1] * C[3]) * iJ2;
+    Ci[3] = Ci[1], Ci[6] = Ci[2], Ci[7] = Ci[5];
+    double a = mat->shear * pow(J, -2.0 / 3.0);
+    double b = mat->bulk * J * (J - 1.0) - a * (C[0] + C[4] + C[8]) / 3.0;
+    for (int k = 0; k < 9; k++) S[k] = b * Ci[k] + (k % 4 == 0 ? a : 0.0);
+}
+
+double pt_tled_strain_energy(const pt_tled_model *m, const double *u)
+{
+    double w = 0;
+    const double mu = m->material.shear, K = m->material.bulk;
+    /* A serial sum in element order: the same value for any thread count. */
+    for (int e = 0; e < m->nelem; e++) {
+        double X[9], g[4][3];
+        ptu_tled_element_F(m, e, u, X, g);
+        double J = det3(X);
+        double I1 = 0;
+        for (int k = 0; k < 9; k++) I1 += X[k] * X[k];
+        w += m->vol[e] * (0.5 * mu * (pow(J, -2.0 / 3.0) * I1 - 3.0) + 0.5 * K * (J - 1.0) * (J - 1.0));
+    }
+    return w;
+}
+
+void pt_tled_energy(const pt_tled_model *m, const pt_tled_state *s, double *kinetic, double *strain)
+{
+    double k = 0;
+    if (s->h > 0) {
+        for (int n = 0; n < m->nnode; n++) {
+            double v2 = 0;
+            for (int i = 0; i < 3; i++) {
+                double v = (s->u[3 * n + i] - s->u_prev[3 * n + i]) / s->h;
+                v2 += v * v;
+            }
+            k += 0.5 * m->mass[n] * v2;
+        }
+    }
+    *kinetic = k;
+    *strain = pt_tled_strain_energy(m, s->u);
+}

@@ -1,0 +1,161 @@
+/* The TLED element kernel: deformation gradient, Neo-Hookean stress and element nodal forces
+ * for blocks of elements in structure-of-arrays form, then the fixed-order nodal gather. */
+#include "partus/tled.h"
+#include "tled_internal.h"
+
+#include <math.h>
+
+/* Elements per block: the block's intermediate values stay in L1. */
+#define BLK 128
+
+/* Both loops vectorise (omp simd); the clones pick the widest vector unit at load time. The
+ * same operations run in every lane and in the scalar remainder (no contraction: ISO C mode
+ * compiles with -ffp-contract=off), so results do not depend on where a block starts. */
+__attribute__((target_clones("avx512f", "avx2", "default"))) static int
+element_block(const pt_tled_model *m, const double *restrict u, double *restrict fe, int e0, int n)
+{
+    const int ne = m->nelem;
+    const int *restrict en = m->elem;
+    const double *restrict g = m->dhdx;
+    const double *restrict vol = m->vol;
+    const double mu = m->material.shear, K = m->material.bulk, jmin = m->min_jacobian;
+    double Xb[9][BLK], Jb[BLK], pb[BLK];
+
+#pragma omp simd
+    for (int k = 0; k < n; k++) {
+        int e = e0 + k;
+        int n3 = en[3 * ne + e];
+        double u3x = u[3 * n3], u3y = u[3 * n3 + 1], u3z = u[3 * n3 + 2];
+        double X00 = 1, X01 = 0, X02 = 0, X10 = 0, X11 = 1, X12 = 0, X20 = 0, X21 = 0, X22 = 1;
+        for (int a = 0; a < 3; a++) {
+            int na = en[a * ne + e];
+            double dx = u[3 * na] - u3x, dy = u[3 * na + 1] - u3y, dz = u[3 * na + 2] - u3z;
+            double gx = g[(3 * a) * ne + e], gy = g[(3 * a + 1) * ne + e], gz = g[(3 * a + 2) * ne + e];
+            X00 += dx * gx, X01 += dx * gy, X02 += dx * gz;
+            X10 += dy * gx, X11 += dy * gy, X12 += dy * gz;
+            X20 += dz * gx, X21 += dz * gy, X22 += dz * gz;
+        }
+        double J = X00 * (X11 * X22 - X12 * X21) - X01 * (X10 * X22 - X12 * X20) + X02 * (X10 * X21 - X11 * X20);
+        /* J^(1/3) by three Halley steps from the tangent at 1: full precision for J in [0.5, 2];
+         * other J are redone below with cbrt. */
+        double y = 1.0 + (J - 1.0) / 3.0;
+        for (int it = 0; it < 3; it++) {
+            double y3 = y * y * y;
+            y = y * (y3 + 2.0 * J) / (2.0 * y3 + J);
+        }
+        pb[k] = 1.0 / (y * y);
+        Jb[k] = J;
+        Xb[0][k] = X00, Xb[1][k] = X01, Xb[2][k] = X02;
+        Xb[3][k] = X10, Xb[4][k] = X11, Xb[5][k] = X12;
+        Xb[6][k] = X20, Xb[7][k] = X21, Xb[8][k] = X22;
+    }
+    int bad = 0;
+    for (int k = 0; k < n; k++) {
+        double J = Jb[k];
+        if (!(J > jmin) || !isfinite(J)) {
+            bad++;
+            /* Keep the arithmetic finite; the caller discards this evaluation. */
+            Jb[k] = 1.0;
+            pb[k] = 1.0;
+        } else if (J < 0.5 || J > 2.0) {
+            double c = cbrt(J);
+            pb[k] = 1.0 / (c * c);
+        }
+    }
+#pragma omp simd
+    for (int k = 0; k < n; k++) {
+        int e = e0 + k;
+        double X00 = Xb[0][k], X01 = Xb[1][k], X02 = Xb[2][k];
+        double X10 = Xb[3][k], X11 = Xb[4][k], X12 = Xb[5][k];
+        double X20 = Xb[6][k], X21 = Xb[7][k], X22 = Xb[8][k];
+        double J = Jb[k];
+        /* C = X^T X */
+        double C00 = X00 * X00 + X10 * X10 + X20 * X20;
+        double C11 = X01 * X01 + X11 * X11 + X21 * X21;
+        double C22 = X02 * X02 + X12 * X12 + X22 * X22;
+        double C01 = X00 * X01 + X10 * X11 + X20 * X21;
+        double C02 = X00 * X02 + X10 * X12 + X20 * X22;
+        double C12 = X01 * X02 + X11 * X12 + X21 * X22;
+        /* C^-1 = adj(C) / det C with det C = J^2 */
+        double iJ2 = 1.0 / (J * J);
+        double Ci00 = (C11 * C22 - C12 * C12) * iJ2;
+        double Ci11 = (C00 * C22 - C02 * C02) * iJ2;
+        double Ci22 = (C00 * C11 - C01 * C01) * iJ2;
+        double Ci01 = (C02 * C12 - C01 * C22) * iJ2;
+        double Ci02 = (C01 * C12 - C02 * C11) * iJ2;
+        double Ci12 = (C01 * C02 - C00 * C12) * iJ2;
+        /* S = mu J^-2/3 (I - trC/3 C^-1) + K J (J - 1) C^-1, times the volume */
+        double V = vol[e];
+        double a = V * mu * pb[k];
+        double b = V * K * J * (J - 1.0) - a * (C00 + C11 + C22) / 3.0;
+        double S00 = a + b * Ci00, S11 = a + b * Ci11, S22 = a + b * Ci22;
+        double S01 = b * Ci01, S02 = b * Ci02, S12 = b * Ci12;
+        /* P = X S */
+        double P00 = X00 * S00 + X01 * S01 + X02 * S02;
+        double P01 = X00 * S01 + X01 * S11 + X02 * S12;
+        double P02 = X00 * S02 + X01 * S12 + X02 * S22;
+        double P10 = X10 * S00 + X11 * S01 + X12 * S02;
+        double P11 = X10 * S01 + X11 * S11 + X12 * S12;
+        double P12 = X10 * S02 + X11 * S12 + X12 * S22;
+        double P20 = X20 * S00 + X21 * S01 + X22 * S02;
+        double P21 = X20 * S01 + X21 * S11 + X22 * S12;
+        double P22 = X20 * S02 + X21 * S12 + X22 * S22;
+        /* f_a = P grad h_a; corner 3 takes minus the sum */
+        double sx = 0, sy = 0, sz = 0;
+        for (int c = 0; c < 3; c++) {
+            double gx = g[(3 * c) * ne + e], gy = g[(3 * c + 1) * ne + e], gz = g[(3 * c + 2) * ne + e];
+            double fx = P00 * gx + P01 * gy + P02 * gz;
+            double fy = P10 * gx + P11 * gy + P12 * gz;
+            double fz = P20 * gx + P21 * gy + P22 * gz;
+            fe[(3 * c) * ne + e] = fx;
+            fe[(3 * c + 1) * ne + e] = fy;
+            fe[(3 * c + 2) * ne + e] = fz;
+            sx += fx, sy += fy, sz += fz;
+        }
+        fe[9 * ne + e] = -sx;
+        fe[10 * ne + e] = -sy;
+        fe[11 * ne + e] = -sz;
+    }
+    return bad;
+}
+
+void ptu_tled_elements(const pt_tled_model *m, const double *u, double *fe, int *bad)
+{
+    int mine = 0;
+    int nblk = (m->nelem + BLK - 1) / BLK;
+#pragma omp for schedule(static) nowait
+    for (int b = 0; b < nblk; b++) {
+        int e0 = b * BLK;
+        int n = m->nelem - e0 < BLK ? m->nelem - e0 : BLK;
+        mine += element_block(m, u, fe, e0, n);
+    }
+    /* An integer sum: the same in any order. */
+#pragma omp atomic
+    *bad += mine;
+#pragma omp barrier
+}
+
+void ptu_tled_gather(const pt_tled_model *m, const double *fe, int n, double f[3])
+{
+    const int ne = m->nelem;
+    double fx = 0, fy = 0, fz = 0;
+    for (int s = m->slot_ptr[n]; s < m->slot_ptr[n + 1]; s++) {
+        int o = m->slot[s];
+        fx += fe[o];
+        fy += fe[o + ne];
+        fz += fe[o + 2 * ne];
+    }
+    f[0] = fx, f[1] = fy, f[2] = fz;
+}
+
+int pt_tled_internal_forces(const pt_tled_model *m, const double *u, double *fe, double *f_int)
+{
+    int bad = 0;
+#pragma omp parallel
+    {
+        ptu_tled_elements(m, u, fe, &bad);
+#pragma omp for schedule(static)
+        for (int n = 0; n < m->nnode; n++) ptu_tled_gather(m, fe, n, f_int + 3 * n);
+    }
+    return bad;
+}

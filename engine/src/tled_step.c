@@ -1,0 +1,142 @@
+/* TLED state and the explicit central-difference advance with rollback. */
+#include "partus/tled.h"
+#include "tled_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+int pt_tled_state_init(const pt_tled_model *m, pt_tled_state *s)
+{
+    memset(s, 0, sizeof *s);
+    size_t n3 = (size_t)m->nnode * 3;
+    s->u = calloc(n3, sizeof *s->u);
+    s->u_prev = calloc(n3, sizeof *s->u_prev);
+    s->f_ext = calloc(n3, sizeof *s->f_ext);
+    if (!s->u || !s->u_prev || !s->f_ext) {
+        pt_tled_state_free(s);
+        return -1;
+    }
+    s->load_scale = 1.0;
+    for (size_t k = 0; k < n3; k++) {
+        if (m->dmask[k / 3] & (1 << (k % 3))) s->u[k] = s->u_prev[k] = m->dvalue[k];
+    }
+    return 0;
+}
+
+void pt_tled_state_free(pt_tled_state *s)
+{
+    free(s->u);
+    free(s->u_prev);
+    free(s->f_ext);
+    memset(s, 0, sizeof *s);
+}
+
+int pt_tled_scratch_init(const pt_tled_model *m, pt_tled_scratch *w, const pt_tled_state *s)
+{
+    memset(w, 0, sizeof *w);
+    size_t n3 = (size_t)m->nnode * 3;
+    w->fe = malloc((size_t)m->nelem * 12 * sizeof *w->fe);
+    w->f_int = calloc(n3, sizeof *w->f_int);
+    w->good_u = malloc(n3 * sizeof *w->good_u);
+    w->good_u_prev = malloc(n3 * sizeof *w->good_u_prev);
+    if (!w->fe || !w->f_int || !w->good_u || !w->good_u_prev) {
+        pt_tled_scratch_free(w);
+        return -1;
+    }
+    memcpy(w->good_u, s->u, n3 * sizeof *s->u);
+    memcpy(w->good_u_prev, s->u_prev, n3 * sizeof *s->u_prev);
+    w->good_h = s->h;
+    w->good_time = s->time;
+    w->good_steps = s->steps;
+    return 0;
+}
+
+void pt_tled_scratch_free(pt_tled_scratch *w)
+{
+    free(w->fe);
+    free(w->f_int);
+    free(w->good_u);
+    free(w->good_u_prev);
+    memset(w, 0, sizeof *w);
+}
+
+static void restore(const pt_tled_model *m, pt_tled_state *s, const pt_tled_scratch *w)
+{
+    size_t n3 = (size_t)m->nnode * 3;
+    memcpy(s->u, w->good_u, n3 * sizeof *s->u);
+    memcpy(s->u_prev, w->good_u_prev, n3 * sizeof *s->u_prev);
+    s->h = w->good_h;
+    s->time = w->good_time;
+    s->steps = w->good_steps;
+    s->warnings++;
+}
+
+int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w, double dt)
+{
+    if (!(dt > 0) || !isfinite(dt)) return -1;
+    double ratio = dt / m->dt_stable;
+    int nsub = ratio > 1 ? (int)ceil(ratio * (1.0 - 1e-12)) : 1;
+    double h = dt / nsub;
+    /* Central-difference coefficients (DESIGN.md 3): U+ = A (R - F) + B U + C U-, with
+     * A = (1/m) h^2 / (1 + alpha h / 2), B = 2 / (1 + alpha h / 2), C = (alpha h / 2 - 1) / (1 + alpha h / 2). */
+    double c = 0.5 * m->damping * h;
+    double A = h * h / (1.0 + c), B = 2.0 / (1.0 + c), C = (c - 1.0) / (1.0 + c);
+    /* The velocity (u - u_prev)/h is kept when the substep changes. */
+    double rescale = s->h > 0 ? h / s->h : 1.0;
+    double ls = s->load_scale;
+    for (int k = 0; k < nsub; k++) {
+        int bad = 0, blown = 0;
+        const int first = k == 0;
+#pragma omp parallel
+        {
+            ptu_tled_elements(m, s->u, w->fe, &bad);
+            if (!bad) {
+                int mine = 0;
+#pragma omp for schedule(static) nowait
+                for (int n = 0; n < m->nnode; n++) {
+                    double f[3];
+                    ptu_tled_gather(m, w->fe, n, f);
+                    double *u = s->u + 3 * n, *up = s->u_prev + 3 * n, *gu = w->good_u + 3 * n,
+                           *gp = w->good_u_prev + 3 * n, *fi = w->f_int + 3 * n;
+                    const double *r = m->load + 3 * n, *fx = s->f_ext + 3 * n, *dv = m->dvalue + 3 * n;
+                    double am = A * m->inv_mass[n];
+                    unsigned mask = m->dmask[n];
+                    for (int i = 0; i < 3; i++) {
+                        if (first) {
+                            gu[i] = u[i];
+                            gp[i] = up[i];
+                            up[i] = u[i] - (u[i] - up[i]) * rescale;
+                        }
+                        fi[i] = f[i];
+                        double un = am * (ls * r[i] + fx[i] - f[i]) + B * u[i] + C * up[i];
+                        if (mask & (1u << i)) un = ls * dv[i];
+                        mine += !isfinite(un);
+                        up[i] = u[i];
+                        u[i] = un;
+                    }
+                }
+#pragma omp atomic
+                blown += mine;
+            }
+        }
+        /* On a bad first evaluation the good copy is still the previous advance's start. */
+        if (bad) {
+            restore(m, s, w);
+            return 1;
+        }
+        if (first) {
+            w->good_h = s->h;
+            w->good_time = s->time;
+            w->good_steps = s->steps;
+        }
+        if (blown) {
+            restore(m, s, w);
+            return 1;
+        }
+        s->h = h;
+        s->time += h;
+        s->steps++;
+    }
+    return 0;
+}

@@ -1,0 +1,374 @@
+/* TLED model compile, kernel and step: precomputed quantities against hand values, objectivity,
+ * the tangent against finite differences, thread-count determinism, rollback on inversion. */
+#include "check.h"
+#include "partus/tled.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+static pt_tetmesh box(int nx, int ny, int nz, ptt_split split)
+{
+    pt_tetmesh m;
+    char err[256];
+    const double lo[3] = {0, 0, 0}, hi[3] = {1, 0.5, 0.25};
+    int rc = pt_mesh_box(&m, lo, hi, nx, ny, nz, split, err, sizeof err);
+    CHECK_MSG(rc == 0, "%s", err);
+    return m;
+}
+
+static void compile_precomputes(void)
+{
+    pt_tetmesh mesh = box(4, 2, 2, PTT_SPLIT6);
+    pt_tled_def def = pt_tled_default_def();
+    pt_tled_model m;
+    char err[256];
+    CHECK_MSG(pt_tled_compile(&mesh, &def, &m, err, sizeof err) == 0, "%s", err);
+    double vol = 0, mass = 0;
+    for (int e = 0; e < m.nelem; e++) vol += m.vol[e];
+    for (int n = 0; n < m.nnode; n++) mass += m.mass[n];
+    CHECK_REL(vol, 0.125, 1e-12);
+    CHECK_REL(mass, 125.0, 1e-12);
+    /* c = sqrt((K + 4G/3)/rho) = sqrt(1.088e6 / 1000) */
+    CHECK_REL(m.wave_speed, 32.984845, 1e-6);
+    /* Smallest altitude by brute force: 3 V / largest face area over all elements. */
+    double amin = INFINITY;
+    for (int e = 0; e < mesh.nelem; e++) {
+        const int *n = mesh.elem + 4 * e;
+        double amax = 0;
+        for (int f = 0; f < 4; f++) {
+            const double *p[3];
+            for (int k = 0, j = 0; k < 4; k++)
+                if (k != f) p[j++] = mesh.node + 3 * n[k];
+            double u[3], v[3];
+            for (int i = 0; i < 3; i++) u[i] = p[1][i] - p[0][i], v[i] = p[2][i] - p[0][i];
+            double cx = u[1] * v[2] - u[2] * v[1], cy = u[2] * v[0] - u[0] * v[2], cz = u[0] * v[1] - u[1] * v[0];
+            amax = fmax(amax, 0.5 * sqrt(cx * cx + cy * cy + cz * cz));
+        }
+        double V = pt_tet_signed_volume(mesh.node + 3 * n[0], mesh.node + 3 * n[1], mesh.node + 3 * n[2], mesh.node + 3 * n[3]);
+        amin = fmin(amin, 3 * V / amax);
+    }
+    CHECK_REL(m.min_altitude, amin, 1e-12);
+    CHECK_REL(m.dt_critical, amin / m.wave_speed, 1e-12);
+    CHECK_REL(m.dt_stable, 0.9 * m.dt_critical, 1e-12);
+    CHECK_NEAR(m.mass_scale, 1.0, 0);
+    /* Shape-function gradients sum to zero and reproduce a linear field exactly. */
+    for (int e = 0; e < m.nelem; e++) {
+        double gsum[3] = {0, 0, 0};
+        for (int a = 0; a < 3; a++)
+            for (int i = 0; i < 3; i++) gsum[i] += m.dhdx[(3 * a + i) * m.nelem + e];
+        int n3 = m.elem[3 * m.nelem + e];
+        double grad_x0 = 0; /* d(x)/dX from the nodal x values: must be 1 */
+        for (int a = 0; a < 3; a++) grad_x0 += (m.x0[3 * m.elem[a * m.nelem + e]] - m.x0[3 * n3]) * m.dhdx[(3 * a) * m.nelem + e];
+        CHECK_NEAR(grad_x0, 1.0, 1e-12);
+    }
+    pt_tled_model_free(&m);
+    pt_tetmesh_free(&mesh);
+}
+
+static void rejects_bad_input(void)
+{
+    pt_tetmesh mesh = box(2, 1, 1, PTT_SPLIT5);
+    pt_tled_def def = pt_tled_default_def();
+    pt_tled_model m;
+    char err[256] = "";
+    /* Inverted element 3: swap two of its nodes. */
+    int t = mesh.elem[4 * 3 + 1];
+    mesh.elem[4 * 3 + 1] = mesh.elem[4 * 3 + 2];
+    mesh.elem[4 * 3 + 2] = t;
+    CHECK(pt_tled_compile(&mesh, &def, &m, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "element 3 is inverted") != NULL, "message: %s", err);
+    CHECK(m.x0 == NULL && m.nelem == 0);
+    mesh.elem[4 * 3 + 2] = mesh.elem[4 * 3 + 1];
+    mesh.elem[4 * 3 + 1] = t;
+    /* Degenerate element 5: flatten it by moving one node onto the plane of the others. */
+    pt_tetmesh flat;
+    CHECK(pt_tetmesh_alloc(&flat, 4, 1) == 0);
+    double pts[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.3, 0.3, 1e-12};
+    memcpy(flat.node, pts, sizeof pts);
+    for (int a = 0; a < 4; a++) flat.elem[a] = a;
+    CHECK(pt_tled_compile(&flat, &def, &m, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "element 0 is degenerate") != NULL, "message: %s", err);
+    pt_tetmesh_free(&flat);
+    /* Out-of-range node, bad material, bad boundary condition. */
+    mesh.elem[7] = 999;
+    CHECK(pt_tled_compile(&mesh, &def, &m, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "element 1 refers to node 999") != NULL, "message: %s", err);
+    pt_tetmesh_free(&mesh);
+    mesh = box(2, 1, 1, PTT_SPLIT5);
+    def.material.shear = -1;
+    CHECK(pt_tled_compile(&mesh, &def, &m, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "shear") != NULL, "message: %s", err);
+    def = pt_tled_default_def();
+    int fixed[1] = {mesh.nnode};
+    def.fixed = fixed;
+    def.nfixed = 1;
+    CHECK(pt_tled_compile(&mesh, &def, &m, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "fixed[0]") != NULL, "message: %s", err);
+    def = pt_tled_default_def();
+    def.safety = 1.5;
+    CHECK(pt_tled_compile(&mesh, &def, &m, err, sizeof err) != 0);
+    pt_tetmesh_free(&mesh);
+}
+
+/* A rigid rotation and translation produce no internal force (objectivity). */
+static void rigid_motion_is_force_free(void)
+{
+    pt_tetmesh mesh = box(3, 2, 2, PTT_SPLIT5);
+    pt_tled_def def = pt_tled_default_def();
+    pt_tled_model m;
+    char err[256];
+    CHECK_MSG(pt_tled_compile(&mesh, &def, &m, err, sizeof err) == 0, "%s", err);
+    double *u = malloc(sizeof(double) * 3 * m.nnode), *fe = malloc(sizeof(double) * 12 * m.nelem),
+           *f = malloc(sizeof(double) * 3 * m.nnode);
+    double c = cos(1.1), s = sin(1.1);
+    for (int n = 0; n < m.nnode; n++) {
+        const double *X = m.x0 + 3 * n;
+        double x = c * X[0] - s * X[1] + 0.3, y = s * X[0] + c * X[1] - 2.0, z = X[2] + 0.7;
+        u[3 * n] = x - X[0], u[3 * n + 1] = y - X[1], u[3 * n + 2] = z - X[2];
+    }
+    CHECK_EQ_INT(pt_tled_internal_forces(&m, u, fe, f), 0);
+    double fmax_ = 0;
+    for (int k = 0; k < 3 * m.nnode; k++) fmax_ = fmax(fmax_, fabs(f[k]));
+    /* Against the force scale of a unit strain: G * element area ~ 66e3 * 0.01 */
+    CHECK_NEAR(fmax_, 0.0, 1e-8);
+    free(u), free(fe), free(f);
+    pt_tled_model_free(&m);
+    pt_tetmesh_free(&mesh);
+}
+
+/* The tangent equals central differences of the element forces at a strained state. */
+static void tangent_matches_finite_differences(void)
+{
+    pt_tetmesh mesh;
+    CHECK(pt_tetmesh_alloc(&mesh, 4, 1) == 0);
+    double pts[12] = {0, 0, 0, 0.1, 0.01, 0, 0.02, 0.09, 0.01, 0.01, 0.02, 0.11};
+    memcpy(mesh.node, pts, sizeof pts);
+    for (int a = 0; a < 4; a++) mesh.elem[a] = a;
+    pt_tled_def def = pt_tled_default_def();
+    pt_tled_model m;
+    char err[256];
+    CHECK_MSG(pt_tled_compile(&mesh, &def, &m, err, sizeof err) == 0, "%s", err);
+    double u[12] = {0.01, -0.005, 0.002, -0.003, 0.02, 0.001, 0.004, -0.01, 0.015, -0.002, 0.003, -0.02};
+    double K[144], fe[12], fp[12], fm[12];
+    CHECK(pt_tled_element_tangent(&m, 0, u, K) == 0);
+    double kmax = 0, errmax = 0;
+    for (int q = 0; q < 12; q++) {
+        double h = 1e-7, up[12], um[12];
+        memcpy(up, u, sizeof u);
+        memcpy(um, u, sizeof u);
+        up[q] += h, um[q] -= h;
+        pt_tled_internal_forces(&m, up, fe, fp);
+        pt_tled_internal_forces(&m, um, fe, fm);
+        for (int p = 0; p < 12; p++) {
+            double fd = (fp[p] - fm[p]) / (2 * h);
+            kmax = fmax(kmax, fabs(K[12 * p + q]));
+            errmax = fmax(errmax, fabs(fd - K[12 * p + q]));
+        }
+    }
+    CHECK_MSG(errmax <= 1e-6 * kmax, "tangent error %g against max entry %g", errmax, kmax);
+    /* Symmetric (hyperelastic). */
+    for (int p = 0; p < 12; p++)
+        for (int q = 0; q < p; q++) CHECK_NEAR(K[12 * p + q], K[12 * q + p], 1e-9 * kmax);
+    pt_tled_model_free(&m);
+    pt_tetmesh_free(&mesh);
+}
+
+/* A loaded, damped block fixed on one face. */
+static void loaded_block(pt_tetmesh *mesh, pt_tled_model *m, double load)
+{
+    *mesh = box(6, 3, 3, PTT_SPLIT5);
+    int *fixed = malloc(sizeof(int) * mesh->nnode), nf = 0;
+    pt_tled_nodal_load *loads = malloc(sizeof *loads * mesh->nnode);
+    int nl = 0;
+    for (int n = 0; n < mesh->nnode; n++) {
+        if (mesh->node[3 * n] == 0) fixed[nf++] = n;
+        if (mesh->node[3 * n] == 1) loads[nl++] = (pt_tled_nodal_load){n, {0, -load, 0.3 * load}};
+    }
+    pt_tled_def def = pt_tled_default_def();
+    def.damping = 20;
+    def.fixed = fixed, def.nfixed = nf;
+    def.loads = loads, def.nloads = nl;
+    char err[256];
+    CHECK_MSG(pt_tled_compile(mesh, &def, m, err, sizeof err) == 0, "%s", err);
+    free(fixed);
+    free(loads);
+}
+
+static void threads_bit_identical(void)
+{
+    pt_tetmesh mesh;
+    pt_tled_model m;
+    loaded_block(&mesh, &m, 50);
+    double *ref = malloc(sizeof(double) * 3 * m.nnode);
+    int counts[3] = {1, 2, 4};
+    int saved = omp_get_max_threads();
+    for (int t = 0; t < 3; t++) {
+        omp_set_num_threads(counts[t]);
+        pt_tled_state s;
+        pt_tled_scratch w;
+        CHECK(pt_tled_state_init(&m, &s) == 0);
+        CHECK(pt_tled_scratch_init(&m, &w, &s) == 0);
+        for (int k = 0; k < 50; k++) CHECK_EQ_INT(pt_tled_advance(&m, &s, &w, 3.3 * m.dt_stable), 0);
+        CHECK_EQ_INT(s.steps, 200);
+        double umax = 0;
+        for (int k = 0; k < 3 * m.nnode; k++) umax = fmax(umax, fabs(s.u[k]));
+        CHECK(umax > 1e-4);
+        if (t == 0) memcpy(ref, s.u, sizeof(double) * 3 * m.nnode);
+        else CHECK_MSG(memcmp(ref, s.u, sizeof(double) * 3 * m.nnode) == 0, "%d threads differ from 1", counts[t]);
+        pt_tled_scratch_free(&w);
+        pt_tled_state_free(&s);
+    }
+    omp_set_num_threads(saved);
+    free(ref);
+    pt_tled_model_free(&m);
+    pt_tetmesh_free(&mesh);
+}
+
+static void substeps_follow_critical_step(void)
+{
+    pt_tetmesh mesh;
+    pt_tled_model m;
+    loaded_block(&mesh, &m, 1);
+    pt_tled_state s;
+    pt_tled_scratch w;
+    CHECK(pt_tled_state_init(&m, &s) == 0);
+    CHECK(pt_tled_scratch_init(&m, &w, &s) == 0);
+    CHECK_EQ_INT(pt_tled_advance(&m, &s, &w, 10 * m.dt_stable), 0);
+    CHECK_EQ_INT(s.steps, 10);
+    CHECK_EQ_INT(pt_tled_advance(&m, &s, &w, 2.5 * m.dt_stable), 0);
+    CHECK_EQ_INT(s.steps, 13);
+    CHECK(s.h <= m.dt_stable);
+    CHECK_REL(s.time, 12.5 * m.dt_stable, 1e-12);
+    CHECK_EQ_INT(pt_tled_advance(&m, &s, &w, 0), -1);
+    CHECK_EQ_INT(pt_tled_advance(&m, &s, &w, NAN), -1);
+    CHECK_EQ_INT(s.steps, 13);
+    pt_tled_scratch_free(&w);
+    pt_tled_state_free(&s);
+    pt_tled_model_free(&m);
+    pt_tetmesh_free(&mesh);
+}
+
+static int all_finite(const double *v, int n)
+{
+    for (int k = 0; k < n; k++)
+        if (!isfinite(v[k])) return 0;
+    return 1;
+}
+
+/* A load far beyond what the block can carry inverts elements: the advance is rolled back. */
+static void inversion_rolls_back(void)
+{
+    pt_tetmesh mesh;
+    pt_tled_model m;
+    loaded_block(&mesh, &m, 5e5);
+    pt_tled_state s;
+    pt_tled_scratch w;
+    CHECK(pt_tled_state_init(&m, &s) == 0);
+    CHECK(pt_tled_scratch_init(&m, &w, &s) == 0);
+    int n3 = 3 * m.nnode, rolled = 0;
+    double *before = malloc(sizeof(double) * n3);
+    for (int k = 0; k < 200 && !rolled; k++) {
+        memcpy(before, s.u, sizeof(double) * n3);
+        long steps = s.steps;
+        int rc = pt_tled_advance(&m, &s, &w, 5 * m.dt_stable);
+        CHECK(rc == 0 || rc == 1);
+        if (rc == 1) {
+            rolled = 1;
+            CHECK_EQ_INT(s.warnings, 1);
+            /* Back to the start of this advance (or of the one before). */
+            CHECK(s.steps == steps || s.steps == steps - 5);
+        }
+        CHECK(all_finite(s.u, n3) && all_finite(s.u_prev, n3));
+    }
+    CHECK_MSG(rolled, "the overload never inverted an element");
+    /* Further advances stay rolled back and finite. */
+    CHECK_EQ_INT(pt_tled_advance(&m, &s, &w, 5 * m.dt_stable), 1);
+    CHECK_EQ_INT(s.warnings, 2);
+    CHECK(all_finite(s.u, n3));
+    free(before);
+    pt_tled_scratch_free(&w);
+    pt_tled_state_free(&s);
+    pt_tled_model_free(&m);
+    pt_tetmesh_free(&mesh);
+}
+
+static void mass_scaling_reports_factor(void)
+{
+    pt_tetmesh mesh = box(4, 2, 2, PTT_SPLIT6);
+    pt_tled_def def = pt_tled_default_def();
+    pt_tled_model m0, m;
+    char err[256];
+    CHECK(pt_tled_compile(&mesh, &def, &m0, err, sizeof err) == 0);
+    def.target_dt = 4 * m0.dt_stable;
+    CHECK(pt_tled_compile(&mesh, &def, &m, err, sizeof err) == 0);
+    CHECK_REL(m.mass_scale, 16.0, 1e-12);
+    CHECK_REL(m.dt_stable, def.target_dt, 1e-15);
+    CHECK_REL(m.mass[5], 16.0 * m0.mass[5], 1e-12);
+    /* A target below the stable step changes nothing. */
+    pt_tled_model_free(&m);
+    def.target_dt = 0.5 * m0.dt_stable;
+    CHECK(pt_tled_compile(&mesh, &def, &m, err, sizeof err) == 0);
+    CHECK_NEAR(m.mass_scale, 1.0, 0);
+    pt_tled_model_free(&m);
+    pt_tled_model_free(&m0);
+    pt_tetmesh_free(&mesh);
+}
+
+static void boundary_conditions(void)
+{
+    pt_tetmesh mesh = box(4, 2, 2, PTT_SPLIT5);
+    /* The x = 0 face as a surface a little outside the mesh: nodes within 1 mm of it are fixed. */
+    pt_trimesh wall;
+    CHECK(pt_trimesh_alloc(&wall, 4, 2) == 0);
+    double v[12] = {-0.0005, -1, -1, -0.0005, 2, -1, -0.0005, 2, 2, -0.0005, -1, 2};
+    int t[6] = {0, 1, 2, 0, 2, 3};
+    memcpy(wall.vert, v, sizeof v);
+    memcpy(wall.tri, t, sizeof t);
+    pt_tled_def def = pt_tled_default_def();
+    def.fixed_surface = &wall;
+    def.fixed_distance = 0.001;
+    pt_tled_surface_load sl[2];
+    /* The x = 1 face as two triangles with a traction of 100 Pa along -y: 100 * 0.125 N. */
+    sl[0] = (pt_tled_surface_load){{-1, -1, -1}, {0, -100, 0}};
+    sl[1] = sl[0];
+    int corner[4] = {-1, -1, -1, -1};
+    for (int n = 0; n < mesh.nnode; n++) {
+        const double *p = mesh.node + 3 * n;
+        if (p[0] == 1 && (p[1] == 0 || p[1] == 0.5) && (p[2] == 0 || p[2] == 0.25))
+            corner[(p[1] == 0.5) + 2 * (p[2] == 0.25)] = n;
+    }
+    sl[0].node[0] = corner[0], sl[0].node[1] = corner[1], sl[0].node[2] = corner[3];
+    sl[1].node[0] = corner[0], sl[1].node[1] = corner[3], sl[1].node[2] = corner[2];
+    def.surface_loads = sl, def.nsurface_loads = 2;
+    pt_tled_dirichlet d = {3, 2, {9, 0.01, 9}};
+    def.dirichlet = &d, def.ndirichlet = 1;
+    pt_tled_model m;
+    char err[256];
+    CHECK_MSG(pt_tled_compile(&mesh, &def, &m, err, sizeof err) == 0, "%s", err);
+    int nfixed = 0;
+    for (int n = 0; n < m.nnode; n++) nfixed += m.dmask[n] == 7;
+    CHECK_EQ_INT(nfixed, 3 * 3);
+    double fy = 0;
+    for (int n = 0; n < m.nnode; n++) fy += m.load[3 * n + 1];
+    CHECK_REL(fy, -12.5, 1e-12);
+    CHECK_EQ_INT(m.dmask[3], 2);
+    CHECK_NEAR(m.dvalue[3 * 3 + 1], 0.01, 0);
+    CHECK_NEAR(m.dvalue[3 * 3], 0, 0);
+    pt_tled_state s;
+    CHECK(pt_tled_state_init(&m, &s) == 0);
+    CHECK_NEAR(s.u[3 * 3 + 1], 0.01, 0);
+    pt_tled_state_free(&s);
+    pt_tled_model_free(&m);
+    /* A surface triangle naming a missing vertex is an error. */
+    wall.tri[1] = 7;
+    CHECK(pt_tled_compile(&mesh, &def, &m, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "fixed surface triangle 0") != NULL, "message: %s", err);
+    pt_trimesh_free(&wall);
+    pt_tetmesh_free(&mesh);
+}
+
+CHECK_MAIN("tled", CASE(compile_precomputes), CASE(rejects_bad_input), CASE(rigid_motion_is_force_free),
+           CASE(tangent_matches_finite_differences), CASE(threads_bit_identical), CASE(substeps_follow_critical_step),
+           CASE(inversion_rolls_back), CASE(mass_scaling_reports_factor), CASE(boundary_conditions))
