@@ -1,0 +1,25 @@
+/* Narrow phase: a placed convex shape against the candidate triangles of a mesh, by libccd's
+ * Minkowski portal refinement (which allocates nothing) per triangle, with the exact face
+ * normal and depth when the deepest point lies over the triangle. */
+#ifndef PARTUS_CONTACT_NARROW_H
+#define PARTUS_CONTACT_NARROW_H
+
+#include "bvh.h"
+#include "contact_shape.h"
+
+typedef struct {
+    pt_vec3 pos;    /* contact point midway between the two surfaces, mesh frame */
+    pt_vec3 normal; /* unit, from the mesh towards the convex: the direction that separates it */
+    double depth;   /* penetration along normal, m, > 0 */
+    int tri;        /* triangle */
+    int feature;    /* PT_FEATURE_* of the triangle that carries the contact */
+    int active;     /* 0 for an edge or vertex contact on a smooth (inactive) feature */
+} pt_contact_raw;
+
+/* Contacts of convex c (placed in the mesh frame) with mesh m. cand is scratch for cand_cap
+ * triangle indices; out receives at most cap contacts. Returns the number written; *truncated
+ * (if not NULL) is set when candidates or contacts did not fit. Allocates nothing. */
+int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const pt_bvh *b, int *cand, int cand_cap,
+                            pt_contact_raw *out, int cap, int *truncated);
+
+#endif

@@ -1,0 +1,156 @@
+/* Support mappings of the convex shapes (van den Bergen, Collision Detection in Interactive 3D
+ * Environments, 4.3) and their boxes at a pose. */
+#include "contact_shape.h"
+
+#include <stdio.h>
+
+int ptu_convex_check(const pt_convex *s, char *err, size_t errsz)
+{
+    static const char *names[] = {"sphere", "capsule", "ellipsoid", "box", "hull"};
+    int nsize = s->type == PTT_CONVEX_SPHERE ? 1 : s->type == PTT_CONVEX_CAPSULE ? 2 : s->type == PTT_CONVEX_HULL ? 0 : 3;
+    if ((unsigned)s->type > PTT_CONVEX_HULL) {
+        if (err && errsz) snprintf(err, errsz, "shape: unknown type %d", (int)s->type);
+        return -1;
+    }
+    for (int k = 0; k < nsize; k++)
+        if (!(s->size[k] > 0 && s->size[k] < 10)) {
+            if (err && errsz)
+                snprintf(err, errsz, "shape: %s size[%d] = %g m, must lie in (0, 10)", names[s->type], k, s->size[k]);
+            return -1;
+        }
+    if (s->type == PTT_CONVEX_HULL) {
+        if (s->npoint < 4 || !s->point) {
+            if (err && errsz) snprintf(err, errsz, "shape: hull has %d points, needs at least 4", s->npoint);
+            return -1;
+        }
+        for (int i = 0; i < 3 * s->npoint; i++)
+            if (!isfinite(s->point[i])) {
+                if (err && errsz) snprintf(err, errsz, "shape: hull point %d is not finite", i / 3);
+                return -1;
+            }
+    }
+    return 0;
+}
+
+pt_vec3 ptu_convex_support_local(const pt_convex *s, pt_vec3 d)
+{
+    const double *z = s->size;
+    switch (s->type) {
+    case PTT_CONVEX_SPHERE: {
+        double n = ptu_v3_norm(d);
+        return n > 0 ? ptu_v3_scale(d, z[0] / n) : ptu_v3(z[0], 0, 0);
+    }
+    case PTT_CONVEX_CAPSULE: {
+        double n = ptu_v3_norm(d);
+        pt_vec3 p = n > 0 ? ptu_v3_scale(d, z[0] / n) : ptu_v3(z[0], 0, 0);
+        p.y += d.y >= 0 ? z[1] : -z[1];
+        return p;
+    }
+    case PTT_CONVEX_ELLIPSOID: {
+        pt_vec3 e = {z[0] * z[0] * d.x, z[1] * z[1] * d.y, z[2] * z[2] * d.z};
+        double n = sqrt(e.x * d.x + e.y * d.y + e.z * d.z);
+        return n > 0 ? ptu_v3_scale(e, 1.0 / n) : ptu_v3(z[0], 0, 0);
+    }
+    case PTT_CONVEX_BOX:
+        return ptu_v3(d.x >= 0 ? z[0] : -z[0], d.y >= 0 ? z[1] : -z[1], d.z >= 0 ? z[2] : -z[2]);
+    case PTT_CONVEX_HULL: {
+        int best = 0;
+        double bd = -INFINITY;
+        for (int i = 0; i < s->npoint; i++) {
+            double v = ptu_v3_dot(ptu_v3_load(s->point + 3 * i), d);
+            if (v > bd) bd = v, best = i;
+        }
+        return ptu_v3_load(s->point + 3 * best);
+    }
+    }
+    return ptu_v3(0, 0, 0);
+}
+
+pt_vec3 ptu_convex_support(const pt_convex_pose *c, pt_vec3 d)
+{
+    pt_vec3 l = ptu_convex_support_local(c->shape, ptu_q_unrotate(c->quat, d));
+    return ptu_v3_add(c->pos, ptu_q_rotate(c->quat, l));
+}
+
+void ptu_convex_aabb(const pt_convex_pose *c, double lo[3], double hi[3])
+{
+    const pt_convex *s = c->shape;
+    pt_mat3 r = ptu_q_to_m3(c->quat);
+    double p[3] = {c->pos.x, c->pos.y, c->pos.z};
+    for (int k = 0; k < 3; k++) {
+        const double *row = r.m + 3 * k;
+        double e;
+        switch (s->type) {
+        case PTT_CONVEX_SPHERE: e = s->size[0]; break;
+        case PTT_CONVEX_CAPSULE: e = s->size[0] + fabs(row[1]) * s->size[1]; break;
+        case PTT_CONVEX_ELLIPSOID:
+            /* Support along world axis k of an ellipsoid: sqrt(sum_j (R_kj a_j)^2). */
+            e = sqrt(row[0] * row[0] * s->size[0] * s->size[0] + row[1] * row[1] * s->size[1] * s->size[1] +
+                     row[2] * row[2] * s->size[2] * s->size[2]);
+            break;
+        case PTT_CONVEX_BOX:
+            e = fabs(row[0]) * s->size[0] + fabs(row[1]) * s->size[1] + fabs(row[2]) * s->size[2];
+            break;
+        default: {
+            pt_vec3 ax = ptu_v3(k == 0, k == 1, k == 2);
+            double up = ptu_v3_dot(ptu_convex_support(c, ax), ax) - p[k];
+            double dn = p[k] - ptu_v3_dot(ptu_convex_support(c, ptu_v3_neg(ax)), ax);
+            lo[k] = p[k] - dn;
+            hi[k] = p[k] + up;
+            continue;
+        }
+        }
+        lo[k] = p[k] - e;
+        hi[k] = p[k] + e;
+    }
+}
+
+double ptu_convex_min_radius(const pt_convex *s)
+{
+    switch (s->type) {
+    case PTT_CONVEX_SPHERE:
+    case PTT_CONVEX_CAPSULE: return s->size[0];
+    case PTT_CONVEX_ELLIPSOID:
+    case PTT_CONVEX_BOX: return fmin(s->size[0], fmin(s->size[1], s->size[2]));
+    case PTT_CONVEX_HULL: {
+        double lo[3], hi[3];
+        for (int k = 0; k < 3; k++) lo[k] = hi[k] = s->point[k];
+        for (int i = 1; i < s->npoint; i++)
+            for (int k = 0; k < 3; k++) lo[k] = fmin(lo[k], s->point[3 * i + k]), hi[k] = fmax(hi[k], s->point[3 * i + k]);
+        return 0.5 * fmin(hi[0] - lo[0], fmin(hi[1] - lo[1], hi[2] - lo[2]));
+    }
+    }
+    return 0;
+}
+
+int ptu_convex_has_corners(const pt_convex *s) { return s->type == PTT_CONVEX_BOX || s->type == PTT_CONVEX_HULL; }
+
+int ptu_convex_ncorner(const pt_convex *s)
+{
+    return s->type == PTT_CONVEX_BOX ? 8 : s->type == PTT_CONVEX_HULL ? s->npoint : 0;
+}
+
+pt_vec3 ptu_convex_corner(const pt_convex *s, int i)
+{
+    if (s->type == PTT_CONVEX_HULL) return ptu_v3_load(s->point + 3 * i);
+    return ptu_v3(i & 1 ? s->size[0] : -s->size[0], i & 2 ? s->size[1] : -s->size[1], i & 4 ? s->size[2] : -s->size[2]);
+}
+
+void ptu_convex_ccd_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out)
+{
+    pt_vec3 p = ptu_convex_support(obj, ptu_v3(dir->v[0], dir->v[1], dir->v[2]));
+    ccdVec3Set(out, p.x, p.y, p.z);
+}
+
+void ptu_convex_ccd_center(const void *obj, ccd_vec3_t *out)
+{
+    const pt_convex_pose *c = obj;
+    pt_vec3 p = c->pos;
+    if (c->shape->type == PTT_CONVEX_HULL) {
+        /* The hull's points need not be centred on the body origin. */
+        pt_vec3 s = ptu_v3(0, 0, 0);
+        for (int i = 0; i < c->shape->npoint; i++) s = ptu_v3_add(s, ptu_v3_load(c->shape->point + 3 * i));
+        p = ptu_v3_add(p, ptu_q_rotate(c->quat, ptu_v3_scale(s, 1.0 / c->shape->npoint)));
+    }
+    ccdVec3Set(out, p.x, p.y, p.z);
+}

@@ -1,0 +1,53 @@
+/* Convex collision shapes in their body frame, their support mappings (for libccd) and their
+ * bounding boxes at a pose. */
+#ifndef PARTUS_CONTACT_SHAPE_H
+#define PARTUS_CONTACT_SHAPE_H
+
+#include <ccd/ccd.h>
+
+#include "partus/math.h"
+
+typedef enum {
+    PTT_CONVEX_SPHERE = 0,    /* size[0] radius */
+    PTT_CONVEX_CAPSULE,       /* size[0] radius, size[1] half-length of the segment along body y */
+    PTT_CONVEX_ELLIPSOID,     /* size[0..2] semi-axes along body x, y, z */
+    PTT_CONVEX_BOX,           /* size[0..2] half-extents along body x, y, z */
+    PTT_CONVEX_HULL,          /* convex hull of npoint points (body frame) */
+} ptt_convex;
+
+typedef struct pt_convex {
+    ptt_convex type;
+    double size[3];      /* m, meaning by type */
+    int npoint;          /* hull only */
+    const double *point; /* npoint x 3, m, body frame; hull only; owned by the caller */
+} pt_convex;
+
+/* A shape placed in some frame: position and orientation of its body frame there. */
+typedef struct {
+    const pt_convex *shape;
+    pt_vec3 pos;
+    pt_quat quat;
+} pt_convex_pose;
+
+/* Checks sizes and points; returns 0 or -1 with a message naming the bad field. */
+int ptu_convex_check(const pt_convex *s, char *err, size_t errsz);
+
+/* Farthest point of the shape along direction d (body frame, need not be unit). */
+pt_vec3 ptu_convex_support_local(const pt_convex *s, pt_vec3 d);
+/* The same for a placed shape, in the frame it is placed in. */
+pt_vec3 ptu_convex_support(const pt_convex_pose *c, pt_vec3 d);
+/* Bounding box of a placed shape. */
+void ptu_convex_aabb(const pt_convex_pose *c, double lo[3], double hi[3]);
+/* A length that sets the scale of contact clustering: the smallest half-size of the shape (m). */
+double ptu_convex_min_radius(const pt_convex *s);
+/* 1 when the shape has flat faces whose corners make separate contact points (box, hull). */
+int ptu_convex_has_corners(const pt_convex *s);
+/* Number of corner points (box 8, hull npoint) and corner i in the body frame. */
+int ptu_convex_ncorner(const pt_convex *s);
+pt_vec3 ptu_convex_corner(const pt_convex *s, int i);
+
+/* libccd callbacks: obj is a const pt_convex_pose *. */
+void ptu_convex_ccd_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out);
+void ptu_convex_ccd_center(const void *obj, ccd_vec3_t *out);
+
+#endif
