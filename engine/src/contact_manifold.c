@@ -10,42 +10,53 @@ typedef struct {
     double depth;
 } cluster;
 
-static int near_enough(const pt_contact_raw *a, const pt_contact_raw *seed, const pt_manifold_params *p)
+/* One cluster seeded by raw[seed]: absorbs the unused contacts near it whose normals agree. */
+static int grow_cluster(const pt_contact_raw *raw, int nraw, int seed, const pt_manifold_params *p,
+                        unsigned char *used, cluster *out)
 {
-    pt_vec3 d = ptu_v3_sub(a->pos, seed->pos);
-    return ptu_v3_dot(d, d) <= p->radius * p->radius && ptu_v3_dot(a->normal, seed->normal) >= p->cos_angle;
+    pt_vec3 sp = {0, 0, 0}, sn = {0, 0, 0};
+    double sw = 0, dmax = 0;
+    for (int i = 0; i < nraw; i++) {
+        if (used[i] || raw[i].active != raw[seed].active) continue;
+        pt_vec3 d = ptu_v3_sub(raw[i].pos, raw[seed].pos);
+        if (ptu_v3_dot(d, d) > p->radius * p->radius || ptu_v3_dot(raw[i].normal, raw[seed].normal) < p->cos_angle)
+            continue;
+        used[i] = 1;
+        /* Depth weights make a contact fade in and out continuously as triangles enter and leave. */
+        double w = raw[i].depth;
+        sp = ptu_v3_madd(sp, raw[i].pos, w);
+        sn = ptu_v3_madd(sn, raw[i].normal, w);
+        sw += w;
+        if (raw[i].depth > dmax) dmax = raw[i].depth;
+    }
+    if (!(sw > 0)) return 0;
+    *out = (cluster){ptu_v3_scale(sp, 1.0 / sw), ptu_v3_normalize(sn), dmax};
+    return 1;
 }
 
+/* Seeds deepest first. A contact on a smooth seam whose triangle faces the way some face or
+ * sharp-feature contact pushes belongs to the same surface and is dropped; the rest cluster on
+ * their own (a body on a gentle ridge touches only seams). */
 static int make_clusters(const pt_contact_raw *raw, int nraw, const pt_manifold_params *p, cluster *cl, int maxcl)
 {
     unsigned char used[PT_MANIFOLD_RAW_MAX];
     if (nraw > PT_MANIFOLD_RAW_MAX) nraw = PT_MANIFOLD_RAW_MAX;
     memset(used, 0, (size_t)nraw);
-    int ncl = 0;
-    for (;;) {
-        int seed = -1;
-        for (int i = 0; i < nraw; i++)
-            if (!used[i] && (seed < 0 || raw[i].depth > raw[seed].depth)) seed = i;
-        if (seed < 0 || ncl == maxcl) break;
-        int strong = 0;
-        for (int i = 0; i < nraw; i++)
-            if (!used[i] && raw[i].active && near_enough(&raw[i], &raw[seed], p)) strong = 1;
-        pt_vec3 sp = {0, 0, 0}, sn = {0, 0, 0};
-        double sw = 0, dmax = 0;
-        for (int i = 0; i < nraw; i++) {
-            if (used[i] || !near_enough(&raw[i], &raw[seed], p)) continue;
-            used[i] = 1;
-            if (strong && !raw[i].active) continue;
-            /* Depth weights make a contact fade in and out continuously as triangles enter and leave. */
-            double w = raw[i].depth;
-            sp = ptu_v3_madd(sp, raw[i].pos, w);
-            sn = ptu_v3_madd(sn, raw[i].normal, w);
-            sw += w;
-            if (raw[i].depth > dmax) dmax = raw[i].depth;
-        }
-        if (!(sw > 0)) continue;
-        cl[ncl++] = (cluster){ptu_v3_scale(sp, 1.0 / sw), ptu_v3_normalize(sn), dmax};
+    for (int i = 0; i < nraw; i++) {
+        if (raw[i].active) continue;
+        for (int j = 0; j < nraw && !used[i]; j++)
+            if (raw[j].active && ptu_v3_dot(raw[j].normal, raw[i].face) >= p->cos_angle) used[i] = 1;
     }
+    int ncl = 0;
+    for (int pass = 1; pass >= 0; pass--)
+        while (ncl < maxcl) {
+            int seed = -1;
+            for (int i = 0; i < nraw; i++)
+                if (!used[i] && raw[i].active == pass && (seed < 0 || raw[i].depth > raw[seed].depth)) seed = i;
+            if (seed < 0) break;
+            ncl += grow_cluster(raw, nraw, seed, p, used, &cl[ncl]);
+            used[seed] = 1;
+        }
     return ncl;
 }
 
@@ -54,8 +65,21 @@ static double tri_area2(pt_vec3 a, pt_vec3 b, pt_vec3 c)
     return ptu_v3_norm(ptu_v3_cross(ptu_v3_sub(b, a), ptu_v3_sub(c, a)));
 }
 
+/* Twice the area of the convex hull of a, b, c, d: the largest of the three quadrilaterals. */
+static double quad_area2(pt_vec3 a, pt_vec3 b, pt_vec3 c, pt_vec3 d)
+{
+    pt_vec3 q[3][4] = {{a, b, c, d}, {a, b, d, c}, {a, d, b, c}};
+    double best = 0;
+    for (int k = 0; k < 3; k++) {
+        pt_vec3 s = {0, 0, 0};
+        for (int i = 0; i < 4; i++) s = ptu_v3_add(s, ptu_v3_cross(q[k][i], q[k][(i + 1) % 4]));
+        best = fmax(best, ptu_v3_norm(s));
+    }
+    return best;
+}
+
 /* Picks up to PT_MANIFOLD_MAX clusters: the deepest, the farthest from it, the one that makes the
- * largest triangle, and the one that adds the most area to that triangle. */
+ * largest triangle, and the one that makes the largest quadrilateral with them. */
 static int reduce(const cluster *cl, int ncl, int *pick)
 {
     if (ncl <= PT_MANIFOLD_MAX) {
@@ -76,10 +100,7 @@ static int reduce(const cluster *cl, int ncl, int *pick)
             double score;
             if (k == 1) score = ptu_v3_norm(ptu_v3_sub(cl[i].pos, cl[pick[0]].pos));
             else if (k == 2) score = tri_area2(cl[pick[0]].pos, cl[pick[1]].pos, cl[i].pos);
-            else
-                score = fmax(tri_area2(cl[pick[0]].pos, cl[pick[1]].pos, cl[i].pos),
-                             fmax(tri_area2(cl[pick[1]].pos, cl[pick[2]].pos, cl[i].pos),
-                                  tri_area2(cl[pick[2]].pos, cl[pick[0]].pos, cl[i].pos)));
+            else score = quad_area2(cl[pick[0]].pos, cl[pick[1]].pos, cl[pick[2]].pos, cl[i].pos);
             if (score > best) best = score, bi = i;
         }
         pick[k] = bi;

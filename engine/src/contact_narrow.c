@@ -4,7 +4,8 @@
 
 #include <string.h>
 
-typedef struct { pt_vec3 v[3]; } tri_obj;
+/* A triangle for libccd, with the interior point that MPR casts its ray from. */
+typedef struct { pt_vec3 v[3], center; } tri_obj;
 
 static void tri_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out)
 {
@@ -22,8 +23,7 @@ static void tri_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out)
 static void tri_center(const void *obj, ccd_vec3_t *out)
 {
     const tri_obj *t = obj;
-    pt_vec3 c = ptu_v3_scale(ptu_v3_add(t->v[0], ptu_v3_add(t->v[1], t->v[2])), 1.0 / 3.0);
-    ccdVec3Set(out, c.x, c.y, c.z);
+    ccdVec3Set(out, t->center.x, t->center.y, t->center.z);
 }
 
 /* Barycentric inside test of a point already in the triangle's plane, with a relative margin. */
@@ -53,35 +53,38 @@ static double box_exit(const pt_convex_pose *c, pt_vec3 p, pt_vec3 n, int *insid
 }
 
 static int push(pt_contact_raw *out, int *n, int cap, int *trunc, pt_vec3 pos, pt_vec3 nrm, double depth, int tri,
-                int feature, int active)
+                int feature, int active, pt_vec3 face)
 {
     if (*n >= cap) {
         *trunc = 1;
         return 0;
     }
-    out[(*n)++] = (pt_contact_raw){pos, nrm, depth, tri, feature, active};
+    out[(*n)++] = (pt_contact_raw){pos, nrm, depth, tri, feature, active, face};
     return 1;
 }
 
-/* Corner contacts of a box or hull over a face: corners below the plane inside the triangle,
- * and (box) triangle vertices inside the box. Returns how many were added. */
+/* Corner contacts over a face: corners (for a capsule, the lowest points of its end spheres)
+ * below the plane inside the triangle, and for a box the triangle's vertices inside it. Returns
+ * how many were added. */
 static int corner_contacts(const pt_convex_pose *c, const tri_obj *t, pt_vec3 n, int tri, pt_contact_raw *out, int *nout,
                            int cap, int *trunc)
 {
     int added = 0;
     int nc = ptu_convex_ncorner(c->shape);
+    double rad = ptu_convex_corner_radius(c->shape);
     for (int i = 0; i < nc; i++) {
         pt_vec3 v = ptu_v3_add(c->pos, ptu_q_rotate(c->quat, ptu_convex_corner(c->shape, i)));
+        v = ptu_v3_madd(v, n, -rad);
         double d = ptu_v3_dot(n, ptu_v3_sub(t->v[0], v));
         if (!(d > 0) || !inside_triangle(ptu_v3_madd(v, n, d), t, n)) continue;
-        added += push(out, nout, cap, trunc, ptu_v3_madd(v, n, 0.5 * d), n, d, tri, PT_FEATURE_FACE, 1);
+        added += push(out, nout, cap, trunc, ptu_v3_madd(v, n, 0.5 * d), n, d, tri, PT_FEATURE_FACE, 1, n);
     }
     if (c->shape->type == PTT_CONVEX_BOX)
         for (int k = 0; k < 3; k++) {
             int in;
             double d = box_exit(c, t->v[k], n, &in);
             if (!in || !(d > 0)) continue;
-            added += push(out, nout, cap, trunc, ptu_v3_madd(t->v[k], n, -0.5 * d), n, d, tri, PT_FEATURE_VERT0 + k, 1);
+            added += push(out, nout, cap, trunc, ptu_v3_madd(t->v[k], n, -0.5 * d), n, d, tri, PT_FEATURE_VERT0 + k, 1, n);
         }
     return added;
 }
@@ -106,7 +109,7 @@ int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const 
     ccd_vec3_t center;
     ptu_convex_ccd_center(c, &center);
     pt_vec3 cc = {center.v[0], center.v[1], center.v[2]};
-    int corners = ptu_convex_has_corners(c->shape);
+    int corners = ptu_convex_ncorner(c->shape) > 0;
     for (int i = 0; i < ncand; i++) {
         int ti = cand[i];
         const int *vi = m->tri + 3 * ti;
@@ -114,21 +117,26 @@ int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const 
         for (int k = 0; k < 3; k++) t.v[k] = ptu_v3_load(m->vert + 3 * vi[k]);
         pt_vec3 nf = ptu_v3_load(m->tri_normal + 3 * ti);
         if (ptu_v3_dot(nf, ptu_v3_sub(cc, t.v[0])) <= 0) continue;
+        if (corners && corner_contacts(c, &t, nf, ti, out, &nout, cap, &trunc) > 0) continue;
+        /* Casting MPR's ray from the triangle's point nearest the body's centre makes it find the
+         * face normal over the face and the true edge or vertex normal beside it. */
+        int fc;
+        t.center = ptu_closest_on_triangle(cc, t.v[0], t.v[1], t.v[2], &fc);
         ccd_real_t depth;
         ccd_vec3_t dir, pos;
         if (ccdMPRPenetration(&t, c, &ccd, &depth, &dir, &pos) != 0) continue;
         pt_vec3 s = ptu_convex_support(c, ptu_v3_neg(nf));
         double df = ptu_v3_dot(nf, ptu_v3_sub(t.v[0], s));
         if (df > 0 && inside_triangle(ptu_v3_madd(s, nf, df), &t, nf)) {
-            if (corners && corner_contacts(c, &t, nf, ti, out, &nout, cap, &trunc) > 0) continue;
-            push(out, &nout, cap, &trunc, ptu_v3_madd(s, nf, 0.5 * df), nf, df, ti, PT_FEATURE_FACE, 1);
+            push(out, &nout, cap, &trunc, ptu_v3_madd(s, nf, 0.5 * df), nf, df, ti, PT_FEATURE_FACE, 1, nf);
             continue;
         }
         pt_vec3 nm = ptu_v3_normalize(ptu_v3(dir.v[0], dir.v[1], dir.v[2]));
         if (!(depth > 0) || ptu_v3_dot(nm, nf) <= 0) continue;
-        pt_vec3 p = {pos.v[0], pos.v[1], pos.v[2]};
+        /* The deepest point lies beside the triangle: the contact is on the edge or vertex
+         * nearest to it. */
         int f;
-        ptu_closest_on_triangle(p, t.v[0], t.v[1], t.v[2], &f);
+        ptu_closest_on_triangle(s, t.v[0], t.v[1], t.v[2], &f);
         int active;
         if (f == PT_FEATURE_FACE) active = 1;
         else if (f < PT_FEATURE_VERT0) active = m->edge_flags[3 * ti + f - PT_FEATURE_EDGE0] & PT_EDGE_ACTIVE;
@@ -137,8 +145,7 @@ int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const 
             int v = f - PT_FEATURE_VERT0;
             active = (m->edge_flags[3 * ti + v] | m->edge_flags[3 * ti + (v + 2) % 3]) & PT_EDGE_ACTIVE;
         }
-        if (corners && f == PT_FEATURE_FACE && corner_contacts(c, &t, nf, ti, out, &nout, cap, &trunc) > 0) continue;
-        push(out, &nout, cap, &trunc, p, nm, depth, ti, f, active != 0);
+        push(out, &nout, cap, &trunc, ptu_v3(pos.v[0], pos.v[1], pos.v[2]), nm, depth, ti, f, active != 0, nf);
     }
     if (truncated) *truncated = trunc;
     return nout;

@@ -14,6 +14,7 @@ typedef struct {
     int tri;        /* triangle */
     int feature;    /* PT_FEATURE_* of the triangle that carries the contact */
     int active;     /* 0 for an edge or vertex contact on a smooth (inactive) feature */
+    pt_vec3 face;   /* unit outward normal of the triangle, mesh frame */
 } pt_contact_raw;
 
 /* Contacts of convex c (placed in the mesh frame) with mesh m. cand is scratch for cand_cap

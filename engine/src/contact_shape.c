@@ -123,16 +123,22 @@ double ptu_convex_min_radius(const pt_convex *s)
     return 0;
 }
 
-int ptu_convex_has_corners(const pt_convex *s) { return s->type == PTT_CONVEX_BOX || s->type == PTT_CONVEX_HULL; }
-
 int ptu_convex_ncorner(const pt_convex *s)
 {
-    return s->type == PTT_CONVEX_BOX ? 8 : s->type == PTT_CONVEX_HULL ? s->npoint : 0;
+    switch (s->type) {
+    case PTT_CONVEX_BOX: return 8;
+    case PTT_CONVEX_HULL: return s->npoint;
+    case PTT_CONVEX_CAPSULE: return 2;
+    default: return 0;
+    }
 }
+
+double ptu_convex_corner_radius(const pt_convex *s) { return s->type == PTT_CONVEX_CAPSULE ? s->size[0] : 0; }
 
 pt_vec3 ptu_convex_corner(const pt_convex *s, int i)
 {
     if (s->type == PTT_CONVEX_HULL) return ptu_v3_load(s->point + 3 * i);
+    if (s->type == PTT_CONVEX_CAPSULE) return ptu_v3(0, i ? s->size[1] : -s->size[1], 0);
     return ptu_v3(i & 1 ? s->size[0] : -s->size[0], i & 2 ? s->size[1] : -s->size[1], i & 4 ? s->size[2] : -s->size[2]);
 }
 

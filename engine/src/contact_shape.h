@@ -40,11 +40,12 @@ pt_vec3 ptu_convex_support(const pt_convex_pose *c, pt_vec3 d);
 void ptu_convex_aabb(const pt_convex_pose *c, double lo[3], double hi[3]);
 /* A length that sets the scale of contact clustering: the smallest half-size of the shape (m). */
 double ptu_convex_min_radius(const pt_convex *s);
-/* 1 when the shape has flat faces whose corners make separate contact points (box, hull). */
-int ptu_convex_has_corners(const pt_convex *s);
-/* Number of corner points (box 8, hull npoint) and corner i in the body frame. */
+/* Shapes that rest on several points at once: a box or hull on its corners, a capsule on its two
+ * end spheres. ncorner is 8 for a box, npoint for a hull, 2 for a capsule, else 0; corner i is in
+ * the body frame; corner_radius is the radius around each corner (the capsule's, else 0). */
 int ptu_convex_ncorner(const pt_convex *s);
 pt_vec3 ptu_convex_corner(const pt_convex *s, int i);
+double ptu_convex_corner_radius(const pt_convex *s);
 
 /* libccd callbacks: obj is a const pt_convex_pose *. */
 void ptu_convex_ccd_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out);
