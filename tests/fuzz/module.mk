@@ -1,7 +1,7 @@
 # libFuzzer targets: every tests/fuzz/*_fuzz.c, built with clang against the engine's and
 # protocol's sources (instrumented), and run for a bounded time by tests/integration/fuzz_test.sh.
 FUZZ_CC ?= clang
-FUZZ_FLAGS := -std=c11 -D_DEFAULT_SOURCE -D_GNU_SOURCE -g -O1 -fopenmp -fsanitize=fuzzer-no-link,address,undefined \
+FUZZ_FLAGS := -std=c11 -D_DEFAULT_SOURCE -D_GNU_SOURCE -g -O1 -fopenmp -Wno-pass-failed -fsanitize=fuzzer-no-link,address,undefined \
               -Iengine/include -Iengine/src -Iprotocol/include -I/usr/include/suitesparse
 FUZZ_LIB_SRC := $(sort $(wildcard engine/src/*.c protocol/src/*.c))
 FUZZ_LIB_OBJ := $(FUZZ_LIB_SRC:%.c=$(BUILD)/fuzz/%.o)
