@@ -57,19 +57,6 @@ static int parse_options(int argc, char **argv, run_options *o)
     return 0;
 }
 
-static int make_dirs(const char *path)
-{
-    char p[1024];
-    snprintf(p, sizeof p, "%s", path);
-    for (char *c = p + 1; *c; c++) {
-        if (*c != '/') continue;
-        *c = 0;
-        if (mkdir(p, 0755) < 0 && errno != EEXIST) return -1;
-        *c = '/';
-    }
-    return mkdir(p, 0755) < 0 && errno != EEXIST ? -1 : 0;
-}
-
 static void csv_header(FILE *f, const pt_model *m)
 {
     fprintf(f, "time_s");
@@ -156,7 +143,7 @@ int cli_run(int argc, char **argv)
     FILE *f = NULL;
     int rc = 1;
     if (!d) { fprintf(stderr, "partus run: out of memory\n"); goto done; }
-    if (make_dirs(dir) < 0 || !(f = fopen(csv_tmp, "w"))) {
+    if (cli_make_dirs(dir) < 0 || !(f = fopen(csv_tmp, "w"))) {
         fprintf(stderr, "partus run: cannot write in %s: %s\n", dir, strerror(errno));
         goto done;
     }
