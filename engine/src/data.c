@@ -63,6 +63,8 @@ void pt_reset(const pt_model *m, pt_data *d)
     memset(d->applied_point, 0, sizeof(double) * 3 * PT_MAX_APPLIED);
     memset(d->applied_force, 0, sizeof(double) * 3 * PT_MAX_APPLIED);
     memset(d->applied_left, 0, sizeof(double) * PT_MAX_APPLIED);
+    for (int i = 0; i < PT_LABOUR_NEVENT; i++) d->event_time[i] = -1;
+    memset(d->labour_track, 0, sizeof(double) * PT_LABOUR_NTRACK);
 #define ZERO_FIELD(type, name, count) memset(d->name, 0, sizeof(type) * (size_t)(count));
     PT_DERIVED_ARRAYS(ZERO_FIELD)
 #undef ZERO_FIELD

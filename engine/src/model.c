@@ -131,6 +131,22 @@ static void compile_neck(pt_model *m, const pt_spec *s, int *nbody, double *bush
     }
 }
 
+static void compile_labour(pt_model *m, const pt_spec *s)
+{
+    m->has_labour = s->has_labour;
+    m->head_body = m->trunk_body = -1;
+    if (!s->has_labour) return;
+    const spec_labour *l = &s->labour;
+    m->head_body = pt_body_index(m, l->head);
+    m->trunk_body = pt_body_index(m, l->trunk);
+    m->spines_y = l->spines_y;
+    m->outlet_y = l->outlet_y;
+    m->fetal_position = l->position;
+    pt_quat tilt = ptu_q_axis_angle(ptu_v3(1, 0, 0), -l->tilt);
+    ptu_v3_store(m->expulsion_axis, ptu_q_rotate(tilt, ptu_v3_load(l->axis)));
+    for (int j = 0; j < 3; j++) m->expulsion_point[j] = l->point[j] - m->body_com[3 * m->trunk_body + j];
+}
+
 pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
 {
     if (err && errsz) err[0] = 0;
@@ -143,7 +159,9 @@ pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
     m->dt = s->dt;
     memcpy(m->gravity, s->gravity, sizeof m->gravity);
     m->nbody = s->nbody;
-    for (int i = 0; i < s->nbody; i++) copy_body(m, i, &s->body[i]);
+    spec_body placed[PT_SPEC_MAX_BODY];
+    spec_place_fetus(s, placed);
+    for (int i = 0; i < s->nbody; i++) copy_body(m, i, &placed[i]);
     m->neck_bushing = m->neck_bushing_lower = -1;
     if (s->has_neck) compile_neck(m, s, &m->nbody, bushing_p);
 
@@ -161,7 +179,8 @@ pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
         l->end = s->load[i].end;
     }
 
-    if (model_build_params(m, bushing_p) < 0) goto oom;
+    compile_labour(m, s);
+    if (model_build_params(m, bushing_p, s->has_labour ? s->labour.p : NULL) < 0) goto oom;
     model_build_layout(m);
     return m;
 

@@ -2,6 +2,7 @@
 #include "bushing_fields.h"
 #include "state_fields.h"
 #include "rigid_system.h"
+#include "labour_fields.h"
 #include "partus/param.h"
 
 #include <stdio.h>
@@ -20,12 +21,13 @@ static void describe(pt_param_info *p, const char *owner, const char *key, const
     snprintf(p->doc, sizeof p->doc, "%s", doc);
 }
 
-int model_build_params(pt_model *m, const double *bushing_p)
+int model_build_params(pt_model *m, const double *bushing_p, const double *labour_p)
 {
     int runtime_fields = 0;
     for (int i = 0; i < pt_bushing_nfields; i++) runtime_fields += pt_bushing_fields[i].runtime;
-    m->nslot = m->nbushing * PT_BUSHING_NPARAM + 2 * m->nbody;
-    m->nparam = m->nbushing * runtime_fields + 2 * m->nbody;
+    int nlabour = labour_p ? PT_LABOUR_NPARAM : 0;
+    m->nslot = m->nbushing * PT_BUSHING_NPARAM + 2 * m->nbody + nlabour;
+    m->nparam = m->nbushing * runtime_fields + 2 * m->nbody + nlabour;
     m->param_info = calloc((size_t)m->nparam, sizeof *m->param_info);
     m->param_default = calloc((size_t)m->nslot, sizeof(double));
     if (!m->param_info || !m->param_default) return -1;
@@ -50,6 +52,13 @@ int model_build_params(pt_model *m, const double *bushing_p)
                  slot, "damping of the body's velocity");
         describe(&m->param_info[np++], m->body_name[i], "rotational_damping_nms_per_deg", "N m s/deg", 0,
                  1e4, 180.0 / PT_PI, slot + 1, "damping of the body's angular velocity");
+    }
+    m->labour_param_adr = m->nbushing * PT_BUSHING_NPARAM + 2 * m->nbody;
+    for (int i = 0; i < nlabour; i++) {
+        const labour_field *f = &pt_labour_fields[i];
+        int slot = m->labour_param_adr + f->param;
+        m->param_default[slot] = labour_p[f->param];
+        describe(&m->param_info[np++], f->section, f->key, f->unit, f->min, f->max, 1.0, slot, f->doc);
     }
     return 0;
 }

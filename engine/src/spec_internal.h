@@ -4,6 +4,7 @@
 
 #include "partus/model.h"
 #include "spec_read.h"
+#include "labour_fields.h"
 
 #define PT_SPEC_MAX_BODY 16
 #define PT_SPEC_MAX_LOAD 32
@@ -43,6 +44,17 @@ typedef struct {
     double start, end;
 } spec_load;
 
+typedef struct {
+    char head[PT_NAME_LEN], trunk[PT_NAME_LEN];
+    int position;           /* enum ptt_fetal_position, -1 = bodies as written */
+    double head_position[3];/* where the head frame origin goes with a fetal position, m */
+    double tilt;            /* rad, anterior pelvis tilt */
+    double spines_y, outlet_y;
+    double axis[3];         /* unit push direction before tilt */
+    double point[3];        /* on the trunk, trunk frame */
+    double p[PT_LABOUR_NPARAM];
+} spec_labour;
+
 struct pt_spec {
     char name[64];
     double dt, duration;
@@ -53,8 +65,17 @@ struct pt_spec {
     spec_neck neck;
     int nload;
     spec_load load[PT_SPEC_MAX_LOAD];
+    int has_labour;
+    spec_labour labour;
     char data_dir[512];
 };
+
+/* Reads the "labour" section into spec->labour (bodies must be read already). */
+void spec_read_labour(json_t *labour, pt_spec *spec, spec_errors *e);
+
+/* Bodies of the spec as the model starts them: a labour section's fetal position and pelvis
+ * tilt applied to the head and trunk. */
+void spec_place_fetus(const pt_spec *spec, spec_body *out);
 
 /* Reads the "neck" section (with its preset) into spec->neck. */
 void spec_read_neck(json_t *neck, const char *data_dir, pt_spec *spec, spec_errors *e);

@@ -5,6 +5,7 @@
 #define PARTUS_STATE_FIELDS_H
 
 #include "partus/data.h"
+#include "labour_track.h"
 
 /* integration state and inputs: hashed, snapshotted, rolled back */
 #define PT_STATE_SCALARS(X) \
@@ -21,7 +22,9 @@
     X(int32_t, applied_body, PT_MAX_APPLIED)        \
     X(double, applied_point, 3 * PT_MAX_APPLIED)    \
     X(double, applied_force, 3 * PT_MAX_APPLIED)    \
-    X(double, applied_left, PT_MAX_APPLIED)
+    X(double, applied_left, PT_MAX_APPLIED)         \
+    X(double, event_time, PT_LABOUR_NEVENT)         \
+    X(double, labour_track, PT_LABOUR_NTRACK)
 
 /* derived by pt_step: recomputable, not part of the state */
 #define PT_DERIVED_ARRAYS(X)                        \
@@ -30,7 +33,8 @@
     X(double, bushing_angle, 3 * m->nbushing)       \
     X(double, bushing_torque, 3 * m->nbushing)      \
     X(double, bushing_force, 3 * m->nbushing)       \
-    X(double, bushing_stretch, 3 * m->nbushing)
+    X(double, bushing_stretch, 3 * m->nbushing)     \
+    X(double, labour_out, 4)
 
 /* Bytes of the state (scalars and arrays) of models like m. */
 size_t pt_state_bytes(const pt_model *m);

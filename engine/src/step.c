@@ -1,6 +1,7 @@
 /* pt_step: one time step of the scene (DESIGN.md 3, step pipeline). */
 #include "arena.h"
 #include "bushing.h"
+#include "labour.h"
 #include "rigid_system.h"
 #include "state_fields.h"
 #include "partus/step.h"
@@ -92,6 +93,7 @@ void pt_step(const pt_model *m, pt_data *d)
     body_forces(&s);
     scenario_loads(&s);
     applied_forces(&s);
+    labour_apply(&s);
     for (int b = 0; b < m->nbushing; b++) bushing_apply(&s, b);
     int ok = rigid_system_solve(&s) == 0 && state_is_finite(m, d);
 
@@ -103,6 +105,7 @@ void pt_step(const pt_model *m, pt_data *d)
     age_applied_forces(d, m->dt);
     d->nstep++;
     d->time = (double)d->nstep * m->dt;
+    labour_update(m, d);
     arena_release(d, mark);
 }
 

@@ -24,6 +24,8 @@ typedef struct pt_data {
     double *applied_force;  /* PT_MAX_APPLIED x 3, world, N */
     double *applied_left;   /* PT_MAX_APPLIED, s remaining */
     int64_t warnings;       /* numerical trouble seen (rolled-back steps) */
+    double *event_time;     /* PT_NEVENT (partus/labour.h): s, -1 = not yet */
+    double *labour_track;   /* history the event detector keeps (labour_track.h) */
 
     /* ---- derived by the last pt_step ---- */
     double *body_force;     /* nbody x 3, total force of the last step, N */
@@ -32,6 +34,7 @@ typedef struct pt_data {
     double *bushing_torque; /* nbushing x 3, N m on the child, in [bend, twist, lateral] axes */
     double *bushing_force;  /* nbushing x 3, N on the child, parent anchor axes */
     double *bushing_stretch;/* nbushing x 3, m, child anchor offset from rest, parent anchor axes */
+    double *labour_out;     /* 4: leading y (m), station (cm), rotation (deg), expulsion force (N) */
 
     /* ---- storage ---- */
     void *storage;          /* the one allocation behind every array above (owned) */

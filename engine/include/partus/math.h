@@ -175,6 +175,29 @@ static inline pt_mat3 ptu_q_to_m3(pt_quat q)
                       2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
                       2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
 }
+/* Unit quaternion of a rotation matrix (Shepperd's method: the largest diagonal term first,
+ * for accuracy near 180 degrees). */
+static inline pt_quat ptu_q_from_m3(pt_mat3 r)
+{
+    const double *m = r.m;
+    double tr = m[0] + m[4] + m[8];
+    pt_quat q;
+    if (tr > 0) {
+        double s = 2.0 * sqrt(1.0 + tr);
+        q = (pt_quat){(m[7] - m[5]) / s, (m[2] - m[6]) / s, (m[3] - m[1]) / s, 0.25 * s};
+    } else if (m[0] > m[4] && m[0] > m[8]) {
+        double s = 2.0 * sqrt(1.0 + m[0] - m[4] - m[8]);
+        q = (pt_quat){0.25 * s, (m[1] + m[3]) / s, (m[2] + m[6]) / s, (m[7] - m[5]) / s};
+    } else if (m[4] > m[8]) {
+        double s = 2.0 * sqrt(1.0 + m[4] - m[0] - m[8]);
+        q = (pt_quat){(m[1] + m[3]) / s, 0.25 * s, (m[5] + m[7]) / s, (m[2] - m[6]) / s};
+    } else {
+        double s = 2.0 * sqrt(1.0 + m[8] - m[0] - m[4]);
+        q = (pt_quat){(m[2] + m[6]) / s, (m[5] + m[7]) / s, 0.25 * s, (m[3] - m[1]) / s};
+    }
+    return ptu_q_normalize(q);
+}
+
 /* Skew-symmetric matrix [v]x, so that [v]x u = v x u. */
 static inline pt_mat3 ptu_m3_skew(pt_vec3 v)
 {

@@ -114,6 +114,16 @@ typedef struct pt_model {
     int nload;
     pt_load *load;          /* nload */
 
+    /* labour scene: has_labour = 0 and bodies -1 when the scenario has no labour section */
+    int has_labour;
+    int head_body, trunk_body;
+    double spines_y;        /* m, pelvis frame y of the interspinous plane */
+    double outlet_y;        /* m, y of the outlet plane */
+    double expulsion_axis[3];  /* unit, pelvis frame: the push along the birth canal */
+    double expulsion_point[3]; /* where it acts on the trunk, from its centre of mass, trunk frame */
+    int fetal_position;     /* enum ptt_fetal_position */
+    int labour_param_adr;   /* first of PT_LABOUR_NPARAM slots in param */
+
     int nparam;             /* runtime parameters (descriptors) */
     pt_param_info *param_info; /* nparam */
     int nslot;              /* SI values behind them: pt_data.param[nslot] */

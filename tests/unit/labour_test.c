@@ -1,0 +1,209 @@
+/* Labour: the expulsion profile, fetal positions, and the cardinal-movement detector against
+ * scripted trajectories whose events are known by construction. */
+#include "scene.h"
+
+#include <math.h>
+#include <stdio.h>
+
+/* Head and trunk held (kinematic) so that a test moves them; NM03 neck between them. */
+static const char *kinematic_json =
+    "{\"time_step_s\": 0.01, \"bodies\": ["
+    "{\"name\": \"trunk\", \"mass_kg\": 2.5, \"fixed\": true, \"position_m\": [0, -0.136, 0],"
+    " \"shape\": {\"type\": \"ellipsoid\", \"size_m\": [0.06, 0.1, 0.045]}},"
+    "{\"name\": \"head\", \"mass_kg\": 1.5, \"fixed\": true, \"position_m\": [0, 0, 0],"
+    " \"shape\": {\"type\": \"ellipsoid\", \"size_m\": [0.047, 0.05, 0.0575]}}],"
+    "\"neck\": {\"preset\": \"NM03-table-4.5\", \"parent_anchor_m\": [0, 0.1, 0]},"
+    "\"labour\": {\"fetal_position\": \"%s\", \"head_position_m\": [0, 0.1, 0], \"interspinous_y_m\": -0.04,"
+    " \"outlet_y_m\": -0.09, \"stall_s\": 5 %s}}";
+
+static pt_model *kinematic(const char *position, const char *extra)
+{
+    char json[4096];
+    snprintf(json, sizeof json, kinematic_json, position, extra);
+    return scene_compile(json);
+}
+
+static void expulsion_profile(void)
+{
+    pt_model *m = kinematic("LOT", ", \"expulsion\": {\"base_n\": 30, \"peak_start_n\": 50, \"peak_max_n\": 150,"
+                                   " \"ramp_s\": 100, \"period_s\": 20, \"duty\": 0.5}");
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    pt_labour_metrics x;
+    /* mid-contraction of the cycle starting at t = 40: peak 50 + 100 * 45 / 100 = 95 N */
+    scene_run(m, d, 45.0 - 0.01);
+    pt_step(m, d);
+    (void)x;
+    CHECK_NEAR(d->labour_out[3], 30 + (50 + 100 * 44.99 / 100 - 30) * pow(sin(PT_PI * (4.99 / 20) / 0.5), 2), 1e-9);
+    /* between contractions: the base */
+    scene_run(m, d, 10);
+    CHECK_NEAR(d->labour_out[3], 30, 1e-9);
+    /* a manual override wins, and -1 gives the profile back */
+    char err[256];
+    CHECK_EQ_INT(pt_param_set(m, d, "expulsion.override_n", 80, err, sizeof err), PT_OK);
+    pt_step(m, d);
+    CHECK_NEAR(d->labour_out[3], 80, 0);
+    CHECK_EQ_INT(pt_param_set(m, d, "expulsion.override_n", 2000, err, sizeof err), PT_ERANGE);
+    CHECK_EQ_INT(pt_param_set(m, d, "expulsion.override_n", -1, err, sizeof err), PT_OK);
+    /* after the ramp the peak is the maximum: t = 205 is mid-contraction */
+    scene_run(m, d, 205 - d->time - 0.01);
+    pt_step(m, d);
+    CHECK_NEAR(d->labour_out[3], 150, 0.01); /* the force of a step is taken at its start, t = 204.99 */
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
+static void fetal_positions_set_the_initial_rotation(void)
+{
+    for (int p = 0; p < PT_NPOSITION; p++) {
+        pt_model *m = kinematic(pt_position_name(p), "");
+        if (!m) return;
+        pt_data *d = pt_data_create(m);
+        pt_labour_metrics x;
+        pt_labour_metrics_of(m, d, &x);
+        double want = pt_position_angle_deg(p);
+        double diff = fmod(x.rotation_deg - want + 540.0, 360.0) - 180.0;
+        CHECK_MSG(fabs(diff) < 1e-9, "%s: rotation %.6f deg, expected %.1f", pt_position_name(p), x.rotation_deg, want);
+        CHECK_EQ_INT(pt_position_nearest(want + 10), p);
+        /* vertex down, the trunk above the head, head and trunk aligned (no neck angle) */
+        pt_quat q = ptu_q_load(&d->body_quat[4 * m->head_body]);
+        pt_vec3 up = ptu_q_rotate(q, ptu_v3(0, 1, 0));
+        CHECK_NEAR(up.y, -1, 1e-12);
+        CHECK(d->body_pos[3 * m->trunk_body + 1] > d->body_pos[3 * m->head_body + 1]);
+        CHECK_NEAR(x.leading_y, 0.1 + 0.0 - 0.05, 1e-9); /* head origin at y 0.1, semi-axis 5 cm */
+        pt_data_free(d);
+        pt_model_free(m);
+    }
+    /* a 10 degree pelvis tilt tips the vertex and the push by 10 degrees about x */
+    pt_model *m = kinematic("OP", ", \"pelvis_tilt_deg\": 10");
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    pt_vec3 v = ptu_q_rotate(ptu_q_load(&d->body_quat[4 * m->head_body]), ptu_v3(0, 1, 0));
+    CHECK_NEAR(acos(-v.y) / PT_DEG, 10, 1e-9);
+    CHECK_NEAR(acos(-m->expulsion_axis[1]) / PT_DEG, 10, 1e-9);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
+/* Moves head and trunk rigidly together (head origin to y, rotated by rot about the pelvis y
+ * axis from the start, flexed by flex about the head's own x axis at its origin). */
+static void pose(const pt_model *m, pt_data *d, const pt_quat q0h, const pt_quat q0t, pt_vec3 t_off,
+                 double y, double rot_deg, double flex_deg, double trunk_y_extra)
+{
+    pt_quat r = ptu_q_axis_angle(ptu_v3(0, 1, 0), -rot_deg * PT_DEG);
+    int h = m->head_body, t = m->trunk_body;
+    pt_quat qt = ptu_q_mul(r, q0t);
+    pt_quat qh = ptu_q_mul(ptu_q_mul(r, q0h), ptu_q_axis_angle(ptu_v3(1, 0, 0), flex_deg * PT_DEG));
+    pt_vec3 origin = ptu_v3(0, y, 0);
+    ptu_v3_store(&d->body_pos[3 * h], ptu_v3_add(origin, ptu_q_rotate(qh, ptu_v3_load(&m->body_com[3 * h]))));
+    ptu_q_store(&d->body_quat[4 * h], qh);
+    ptu_v3_store(&d->body_pos[3 * t], ptu_v3_add(ptu_v3_add(origin, ptu_q_rotate(r, t_off)), ptu_v3(0, trunk_y_extra, 0)));
+    ptu_q_store(&d->body_quat[4 * t], qt);
+}
+
+typedef struct {
+    double y, rot, flex, trunk_extra;
+} waypoint;
+
+/* Plays a piecewise-linear script (one waypoint per second) and returns the data. */
+static pt_data *play(const pt_model *m, const waypoint *w, int n, double hold_s)
+{
+    pt_data *d = pt_data_create(m);
+    int h = m->head_body, t = m->trunk_body;
+    pt_quat q0h = ptu_q_load(&d->body_quat[4 * h]), q0t = ptu_q_load(&d->body_quat[4 * t]);
+    pt_vec3 t_off = ptu_v3_sub(ptu_v3_load(&d->body_pos[3 * t]), ptu_v3(0, 0.1, 0));
+    pt_step(m, d);
+    double total = (n - 1) + hold_s;
+    while (d->time < total) {
+        double s = d->time < n - 1 ? d->time : n - 1;
+        int i = (int)s < n - 1 ? (int)s : n - 2;
+        double f = s - i;
+        const waypoint *a = &w[i], *b = &w[i + 1];
+        pose(m, d, q0h, q0t, t_off, a->y + f * (b->y - a->y), a->rot + f * (b->rot - a->rot),
+             a->flex + f * (b->flex - a->flex), a->trunk_extra + f * (b->trunk_extra - a->trunk_extra));
+        pt_step(m, d);
+    }
+    return d;
+}
+
+static void cardinal_movements_in_order(void)
+{
+    pt_model *m = kinematic("LOT", "");
+    if (!m) return;
+    /* LOT: descend, flex, rotate to OA (+90), extend below +2, head out, restitute and
+       rotate externally, trunk out */
+    const waypoint w[] = {
+        {0.10, 0, 0, 0},     /* t 0 */
+        {0.06, 0, 0, 0},     /* 1: descending */
+        {0.02, 0, 20, 0},    /* 2: flexed, engaged (centre below the inlet at ~t 2.3) */
+        {-0.02, 60, 25, 0},  /* 3: internal rotation */
+        {-0.05, 90, 25, 0},  /* 4: OA, station +6 */
+        {-0.08, 90, -20, 0}, /* 5: extension */
+        {-0.15, 90, -20, 0}, /* 6: head born (centre below -0.09 - 0.05) */
+        {-0.16, 110, 0, 0},  /* 7: restitution */
+        {-0.17, 150, 0, 0},  /* 8: external rotation */
+        {-0.18, 150, 0, -0.3}, /* 9: trunk out */
+    };
+    pt_data *d = play(m, w, 10, 1);
+    const int order[] = {PT_EV_DESCENT, PT_EV_FLEXION, PT_EV_ENGAGEMENT, PT_EV_INTERNAL_ROTATION, PT_EV_EXTENSION,
+                         PT_EV_HEAD_BORN, PT_EV_RESTITUTION, PT_EV_EXTERNAL_ROTATION, PT_EV_EXPULSION};
+    double prev = 0;
+    for (size_t i = 0; i < sizeof order / sizeof order[0]; i++) {
+        double t = pt_event_time(m, d, order[i]);
+        printf("    %-18s %6.2f s\n", pt_event_name(order[i]), t);
+        CHECK_MSG(t >= prev, "%s at %g s, before the previous event (%g s)", pt_event_name(order[i]), t, prev);
+        prev = t;
+    }
+    /* times from the script: descent of 1 cm at 0.25 s; flexion 10 degrees at t = 1.5 */
+    CHECK_NEAR(pt_event_time(m, d, PT_EV_DESCENT), 0.25, 0.011);
+    CHECK_NEAR(pt_event_time(m, d, PT_EV_FLEXION), 1.5, 0.011);
+    CHECK_NEAR(pt_event_time(m, d, PT_EV_INTERNAL_ROTATION), 2.75, 0.011);
+    CHECK(pt_event_time(m, d, PT_EV_ARREST) < 0);
+    pt_labour_metrics x;
+    pt_labour_metrics_of(m, d, &x);
+    CHECK_NEAR(x.rotation_deg, 150, 1e-6);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
+static void arrests_say_why(void)
+{
+    struct { const char *pos; double rot_end; int born; int reason; } cases[] = {
+        {"LOT", 10, 0, PT_ARREST_TRANSVERSE},
+        {"OP", 0, 0, PT_ARREST_PERSISTENT_OP},
+        {"LOT", 90, 1, PT_ARREST_SHOULDER_DYSTOCIA},
+        {"LOT", 80, 0, PT_ARREST_DESCENT},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        pt_model *m = kinematic(cases[c].pos, "");
+        if (!m) return;
+        double stop_y = cases[c].born ? -0.16 : -0.03;
+        const waypoint w[] = {{0.10, 0, 0, 0}, {0.03, 0, 15, 0}, {stop_y, cases[c].rot_end, 15, 0}};
+        pt_data *d = play(m, w, 3, 8);
+        double t = pt_event_time(m, d, PT_EV_ARREST);
+        CHECK_MSG(t > 0, "case %zu: no arrest", c);
+        /* descent stops at t = 2; the arrest comes stall_s = 5 s later */
+        CHECK_NEAR(t, 7.0, 0.05);
+        CHECK_MSG(pt_arrest_reason(m, d) == cases[c].reason, "case %zu: %s, expected %s", c,
+                  pt_arrest_name(pt_arrest_reason(m, d)), pt_arrest_name(cases[c].reason));
+        pt_data_free(d);
+        pt_model_free(m);
+    }
+}
+
+static void labour_errors_are_named(void)
+{
+    char err[4096];
+    const char *j = "{\"bodies\": [{\"name\": \"trunk\", \"mass_kg\": 2, \"inertia_kg_m2\": [1, 1, 1]},"
+                    "{\"name\": \"head\", \"mass_kg\": 1, \"inertia_kg_m2\": [1, 1, 1]}],"
+                    "\"labour\": {\"fetal_position\": \"LOX\", \"outlet_y_m\": 0.05, \"expulsion\": {\"peak_max_n\": -5, \"pek\": 1}}}";
+    CHECK(pt_spec_parse(j, strlen(j), err, sizeof err) == NULL);
+    CHECK_MSG(strstr(err, "labour.fetal_position: 'LOX' is not a position"), "%s", err);
+    CHECK_MSG(strstr(err, "labour.head: the head needs an ellipsoid"), "%s", err);
+    CHECK_MSG(strstr(err, "labour.expulsion.peak_max_n: -5 N is outside the allowed range 0 to 1000 N"), "%s", err);
+    CHECK_MSG(strstr(err, "labour.expulsion.pek: unknown field"), "%s", err);
+    CHECK_MSG(strstr(err, "labour.outlet_y_m: the outlet"), "%s", err);
+}
+
+CHECK_MAIN("labour", CASE(expulsion_profile), CASE(fetal_positions_set_the_initial_rotation),
+           CASE(cardinal_movements_in_order), CASE(arrests_say_why), CASE(labour_errors_are_named))
