@@ -21,13 +21,16 @@ struct pt_implicit {
     double *fe;         /* 12 x nelem */
     double *f;          /* nnode x 3 */
     double *utilde;     /* nnode x 3: inertial reference of a dynamic step */
+    double *dc;         /* nnode x 3: move of the prescribed components in this increment */
+    double area;        /* (total volume)^(2/3), m^2 */
 };
 
 pt_implicit_opts pt_implicit_default_opts(void) { return (pt_implicit_opts){1e-10, 30, 64}; }
 
 /* Tangent K + kappa M on the free dofs at im->u into a CHOLMOD sparse matrix (NULL if an element
- * is inverted). */
-static cholmod_sparse *assemble(pt_implicit *im, double kappa)
+ * is inverted). With dc (nnode x 3, changes of the prescribed components), subtracts the
+ * coupling K_fc dc from the right-hand side b (free dofs). */
+static cholmod_sparse *assemble(pt_implicit *im, double kappa, const double *dc, double *b)
 {
     const pt_tled_model *m = im->m;
     cholmod_triplet *T = im->T;
@@ -37,12 +40,16 @@ static cholmod_sparse *assemble(pt_implicit *im, double kappa)
     for (int e = 0; e < m->nelem; e++) {
         double K[144];
         if (pt_tled_element_tangent(m, e, im->u, K) != 0) return NULL;
-        int d[12];
+        int d[12], gd[12];
         for (int a = 0; a < 4; a++)
-            for (int i = 0; i < 3; i++) d[3 * a + i] = im->dof[3 * m->elem[a * m->nelem + e] + i];
+            for (int i = 0; i < 3; i++) {
+                gd[3 * a + i] = 3 * m->elem[a * m->nelem + e] + i;
+                d[3 * a + i] = im->dof[gd[3 * a + i]];
+            }
         for (int p = 0; p < 12; p++) {
             if (d[p] < 0) continue;
             for (int q = 0; q < 12; q++) {
+                if (d[q] < 0 && dc) b[d[p]] -= K[p * 12 + q] * dc[gd[q]];
                 if (d[q] < d[p]) continue;
                 ti[nz] = d[p];
                 tj[nz] = d[q];
@@ -77,6 +84,7 @@ void pt_implicit_free(pt_implicit *im)
     free(im->fe);
     free(im->f);
     free(im->utilde);
+    free(im->dc);
     free(im);
 }
 
@@ -98,12 +106,16 @@ pt_implicit *pt_implicit_create(const pt_tled_model *m, char *err, size_t errsz)
     im->target = calloc(n3, sizeof *im->target);
     im->f = calloc(n3, sizeof *im->f);
     im->utilde = calloc(n3, sizeof *im->utilde);
+    im->dc = calloc(n3, sizeof *im->dc);
     im->fe = malloc((size_t)m->nelem * 12 * sizeof *im->fe);
-    if (!im->dof || !im->u || !im->u_ok || !im->target || !im->f || !im->utilde || !im->fe) {
+    if (!im->dof || !im->u || !im->u_ok || !im->target || !im->f || !im->utilde || !im->dc || !im->fe) {
         pt_implicit_free(im);
         ptu_tled_errf(err, errsz, "implicit: out of memory");
         return NULL;
     }
+    double vol = 0;
+    for (int e = 0; e < m->nelem; e++) vol += m->vol[e];
+    im->area = pow(vol, 2.0 / 3.0);
     int nd = 0;
     for (size_t k = 0; k < n3; k++) im->dof[k] = (m->dmask[k / 3] & (1 << (k % 3))) ? -1 : nd++;
     im->ndof = nd;
@@ -121,7 +133,7 @@ pt_implicit *pt_implicit_create(const pt_tled_model *m, char *err, size_t errsz)
         return NULL;
     }
     /* The pattern does not depend on the displacement: analyse it at the reference state. */
-    cholmod_sparse *A = assemble(im, 1.0);
+    cholmod_sparse *A = assemble(im, 1.0, NULL, NULL);
     if (A) im->L = cholmod_analyze(A, &im->c);
     if (A) cholmod_free_sparse(&A, &im->c);
     if (!im->L) {
@@ -147,7 +159,7 @@ static int residual(pt_implicit *im, double kappa, double *rnorm, double *scale)
     if (pt_tled_internal_forces(m, im->u, im->fe, im->f) != 0) return -1;
     double fn = 0, tn = free_norm(im, im->target);
     for (int k = 0; k < 3 * m->nnode; k++) fn += im->f[k] * im->f[k];
-    *scale = fmax(fmax(sqrt(fn), tn), 1e-300);
+    *scale = fmax(sqrt(fn), tn);
     for (int k = 0; k < 3 * m->nnode; k++) {
         double r = im->target[k] - im->f[k] - kappa * m->mass[k / 3] * (im->u[k] - im->utilde[k]);
         im->f[k] = im->dof[k] >= 0 ? r : 0.0;
@@ -161,8 +173,17 @@ static int residual(pt_implicit *im, double kappa, double *rnorm, double *scale)
     return isfinite(*rnorm) ? 0 : -1;
 }
 
-/* Newton from im->u (prescribed components already set). 0 when converged. */
-static int newton(pt_implicit *im, double kappa, const pt_implicit_opts *o, pt_implicit_report *rep)
+/* Relative to the force norms, with a floor of the force of a 1e-12 strain so that an unloaded
+ * state converges despite rounding. */
+static int converged(const pt_implicit *im, const pt_implicit_opts *o, double rn, double sc)
+{
+    return rn <= o->tol * sc + 1e-12 * im->m->material.shear * im->area;
+}
+
+/* Newton from im->u. dc (or NULL) moves the prescribed components by that much in the first
+ * iteration, with the coupling in the right-hand side so that the move spreads over the body.
+ * 0 when converged. */
+static int newton(pt_implicit *im, double kappa, const double *dc, const pt_implicit_opts *o, pt_implicit_report *rep)
 {
     const pt_tled_model *m = im->m;
     size_t n3 = (size_t)m->nnode * 3;
@@ -170,34 +191,36 @@ static int newton(pt_implicit *im, double kappa, const pt_implicit_opts *o, pt_i
     if (residual(im, kappa, &rn, &sc) != 0) return -1;
     for (int it = 0; it < o->max_iter; it++) {
         rep->residual = rn / sc;
-        if (rn <= o->tol * sc) return 0;
-        cholmod_sparse *A = assemble(im, kappa);
+        if (!dc && converged(im, o, rn, sc)) return 0;
+        double *b = im->rhs->x;
+        for (size_t k = 0; k < n3; k++)
+            if (im->dof[k] >= 0) b[im->dof[k]] = im->f[k];
+        cholmod_sparse *A = assemble(im, kappa, dc, b);
         if (!A) return -1;
         int ok = cholmod_factorize(A, im->L, &im->c);
         cholmod_free_sparse(&A, &im->c);
         if (!ok || im->c.status != CHOLMOD_OK || im->L->minor < (size_t)im->ndof) return -1;
-        double *b = im->rhs->x;
-        for (size_t k = 0; k < n3; k++)
-            if (im->dof[k] >= 0) b[im->dof[k]] = im->f[k];
         cholmod_dense *du = cholmod_solve(CHOLMOD_A, im->L, im->rhs, &im->c);
         if (!du) return -1;
         const double *x = du->x;
         memcpy(im->u_ok, im->u, n3 * sizeof *im->u);
         rep->iterations++;
-        /* Backtracking when the full step inverts an element or increases the residual a lot. */
+        /* Backtracking when the full step inverts an element or increases the residual a lot;
+         * the step that moves prescribed components is taken whole. */
         double step = 1.0, rn_new = 0;
-        int accepted = 0;
-        for (int ls = 0; ls < 12 && !accepted; ls++, step *= 0.5) {
+        int accepted = 0, tries = dc ? 1 : 12;
+        for (int ls = 0; ls < tries && !accepted; ls++, step *= 0.5) {
             for (size_t k = 0; k < n3; k++)
-                im->u[k] = im->dof[k] >= 0 ? im->u_ok[k] + step * x[im->dof[k]] : im->u_ok[k];
-            if (residual(im, kappa, &rn_new, &sc) == 0 && (rn_new < 10.0 * rn || ls == 11)) accepted = 1;
+                im->u[k] = im->dof[k] >= 0 ? im->u_ok[k] + step * x[im->dof[k]] : im->u_ok[k] + (dc ? dc[k] : 0.0);
+            if (residual(im, kappa, &rn_new, &sc) == 0 && (dc || rn_new < 10.0 * rn || ls == tries - 1)) accepted = 1;
         }
         cholmod_free_dense(&du, &im->c);
         if (!accepted) return -1;
         rn = rn_new;
+        dc = NULL;
     }
     rep->residual = rn / sc;
-    return rn <= o->tol * sc ? 0 : -1;
+    return converged(im, o, rn, sc) ? 0 : -1;
 }
 
 static int check_opts(const pt_implicit_opts *o, char *err, size_t errsz)
@@ -223,6 +246,7 @@ int pt_implicit_static(const pt_tled_model *m, pt_implicit *im, pt_tled_state *s
     if (check_opts(&o, err, errsz) != 0) return -1;
     size_t n3 = (size_t)m->nnode * 3;
     double *conv = im->utilde; /* the last converged increment (statics has no inertia) */
+    double *dc = im->dc;
     memcpy(conv, s->u, n3 * sizeof *conv);
     double done = 0, inc = 1.0;
     int tries = 0;
@@ -230,10 +254,11 @@ int pt_implicit_static(const pt_tled_model *m, pt_implicit *im, pt_tled_state *s
         double lam = fmin(1.0, done + inc);
         for (size_t k = 0; k < n3; k++) {
             double d_end = s->load_scale * m->dvalue[k];
-            im->u[k] = im->dof[k] >= 0 ? conv[k] : s->u[k] + lam * (d_end - s->u[k]);
+            im->u[k] = conv[k];
+            dc[k] = im->dof[k] >= 0 ? 0.0 : s->u[k] + lam * (d_end - s->u[k]) - conv[k];
             im->target[k] = lam * (s->load_scale * m->load[k] + s->f_ext[k]);
         }
-        if (newton(im, 0.0, &o, rep) == 0) {
+        if (newton(im, 0.0, dc, &o, rep) == 0) {
             memcpy(conv, im->u, n3 * sizeof *conv);
             done = lam;
             rep->increments++;
@@ -275,10 +300,11 @@ int pt_implicit_step(const pt_tled_model *m, pt_implicit *im, pt_tled_state *s, 
         double up = s->u[k] - v * h;
         /* M (u1 - 2u + up)/h^2 + alpha M (u1 - u)/h = kappa M (u1 - utilde) */
         im->utilde[k] = ((2.0 * s->u[k] - up) / (h * h) + m->damping * s->u[k] / h) / kappa;
-        im->u[k] = im->dof[k] >= 0 ? s->u[k] + v * h : s->load_scale * m->dvalue[k];
+        im->u[k] = im->dof[k] >= 0 ? s->u[k] + v * h : s->u[k];
+        im->dc[k] = im->dof[k] >= 0 ? 0.0 : s->load_scale * m->dvalue[k] - s->u[k];
         im->target[k] = s->load_scale * m->load[k] + s->f_ext[k];
     }
-    if (newton(im, kappa, &o, rep) != 0) {
+    if (newton(im, kappa, im->dc, &o, rep) != 0) {
         ptu_tled_errf(err, errsz, "implicit: the dynamic step of %g s did not converge (residual %.3g)", h, rep->residual);
         return -1;
     }

@@ -115,6 +115,38 @@ static void element_geometry(const pt_tetmesh *mesh, int e, double g[3][3], doub
     *vol = fabs(det) / 6.0;
 }
 
+/* Central differences are stable for h <= 2 / omega_max, and omega_max of the mesh is at most the
+ * largest element frequency (Irons' bound). Each element's comes from power iteration on
+ * M_e^-1 K_e with the tangent at rest and the unscaled lumped masses. */
+static double element_bound(const pt_tled_model *m)
+{
+    double wmax2 = 0;
+    double *u0 = calloc((size_t)m->nnode * 3, sizeof *u0);
+    if (!u0) return 0;
+    for (int e = 0; e < m->nelem; e++) {
+        double K[144], v[12], w[12], lam = 0;
+        if (pt_tled_element_tangent(m, e, u0, K) != 0) continue;
+        for (int k = 0; k < 12; k++) v[k] = (k % 2 ? 1.0 : -1.0) + 0.1 * k;
+        for (int it = 0; it < 40; it++) {
+            double nv = 0, vw = 0;
+            for (int p = 0; p < 12; p++) {
+                w[p] = 0;
+                for (int q = 0; q < 12; q++) w[p] += K[12 * p + q] * v[q];
+            }
+            for (int p = 0; p < 12; p++) nv += v[p] * v[p], vw += v[p] * w[p];
+            lam = vw / nv;
+            double nw = 0;
+            for (int p = 0; p < 12; p++) nw += w[p] * w[p];
+            nw = sqrt(nw);
+            if (!(nw > 0)) break;
+            for (int p = 0; p < 12; p++) v[p] = w[p] / nw;
+        }
+        wmax2 = fmax(wmax2, lam / (m->material.density * m->vol[e] / 4.0));
+    }
+    free(u0);
+    return 2.0 / sqrt(wmax2);
+}
+
 int pt_tled_compile(const pt_tetmesh *mesh, const pt_tled_def *def, pt_tled_model *out, char *err, size_t errsz)
 {
     memset(out, 0, sizeof *out);
@@ -154,7 +186,8 @@ int pt_tled_compile(const pt_tetmesh *mesh, const pt_tled_def *def, pt_tled_mode
     m->wave_speed = sqrt((mt->bulk + 4.0 * mt->shear / 3.0) / mt->density);
     m->min_altitude = min_alt;
     m->dt_critical = min_alt / m->wave_speed;
-    m->dt_stable = def->safety * m->dt_critical;
+    m->dt_bound = element_bound(m);
+    m->dt_stable = def->safety * m->dt_bound;
     m->mass_scale = 1.0;
     /* The critical step grows with the square root of the density. */
     if (def->target_dt > m->dt_stable) {

@@ -18,9 +18,6 @@ int pt_tled_state_init(const pt_tled_model *m, pt_tled_state *s)
         return -1;
     }
     s->load_scale = 1.0;
-    for (size_t k = 0; k < n3; k++) {
-        if (m->dmask[k / 3] & (1 << (k % 3))) s->u[k] = s->u_prev[k] = m->dvalue[k];
-    }
     return 0;
 }
 

@@ -51,7 +51,37 @@ static void compile_precomputes(void)
     }
     CHECK_REL(m.min_altitude, amin, 1e-12);
     CHECK_REL(m.dt_critical, amin / m.wave_speed, 1e-12);
-    CHECK_REL(m.dt_stable, 0.9 * m.dt_critical, 1e-12);
+    CHECK_REL(m.dt_stable, 0.9 * m.dt_bound, 1e-12);
+    /* The element bound is below the mesh's own limit 2 / omega_max, found here by power
+     * iteration on M^-1 K with K v from central differences of the internal forces. */
+    int n3 = 3 * m.nnode;
+    double *v = malloc(sizeof(double) * n3), *up = malloc(sizeof(double) * n3), *um = malloc(sizeof(double) * n3),
+           *fp = malloc(sizeof(double) * n3), *fm = malloc(sizeof(double) * n3), *fe = malloc(sizeof(double) * 12 * m.nelem);
+    for (int k = 0; k < n3; k++) v[k] = ((k * 7919) % 13) - 6.0;
+    double lam = 0;
+    for (int it = 0; it < 300; it++) {
+        double nv = 0;
+        for (int k = 0; k < n3; k++) nv += v[k] * v[k];
+        nv = sqrt(nv);
+        for (int k = 0; k < n3; k++) up[k] = 1e-7 * v[k] / nv, um[k] = -up[k];
+        pt_tled_internal_forces(&m, up, fe, fp);
+        pt_tled_internal_forces(&m, um, fe, fm);
+        double num = 0, den = 0, nn = 0;
+        for (int k = 0; k < n3; k++) {
+            double kv = (fp[k] - fm[k]) / 2e-7 * nv; /* K v */
+            num += v[k] * kv, den += v[k] * v[k] * m.mass[k / 3];
+            v[k] = kv / m.mass[k / 3];
+            nn += v[k] * v[k];
+        }
+        for (int k = 0; k < n3; k++) v[k] /= sqrt(nn);
+        lam = num / den;
+    }
+    double dt_mesh = 2.0 / sqrt(lam);
+    printf("dt_critical %.4g s, element bound %.4g s, mesh limit %.4g s\n", m.dt_critical, m.dt_bound, dt_mesh);
+    CHECK(m.dt_bound <= dt_mesh * 1.0001);
+    CHECK(m.dt_bound >= 0.5 * dt_mesh);
+    CHECK(m.dt_bound < m.dt_critical);
+    free(v), free(up), free(um), free(fp), free(fm), free(fe);
     CHECK_NEAR(m.mass_scale, 1.0, 0);
     /* Shape-function gradients sum to zero and reproduce a linear field exactly. */
     for (int e = 0; e < m.nelem; e++) {
@@ -358,7 +388,7 @@ static void boundary_conditions(void)
     CHECK_NEAR(m.dvalue[3 * 3], 0, 0);
     pt_tled_state s;
     CHECK(pt_tled_state_init(&m, &s) == 0);
-    CHECK_NEAR(s.u[3 * 3 + 1], 0.01, 0);
+    CHECK_NEAR(s.u[3 * 3 + 1], 0.0, 0);
     pt_tled_state_free(&s);
     pt_tled_model_free(&m);
     /* A surface triangle naming a missing vertex is an error. */

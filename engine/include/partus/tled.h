@@ -48,7 +48,7 @@ typedef struct {
 typedef struct {
     pt_tled_material material;
     double damping;      /* alpha of the mass-proportional damping, 1/s */
-    double safety;       /* stable substep = safety * critical step, in (0, 1] */
+    double safety;       /* stable substep = safety * dt_bound, in (0, 1] */
     double target_dt;    /* s; when above the stable substep, density is scaled to reach it (0: off) */
     double min_jacobian; /* an element whose volume ratio J falls to this counts as inverted */
     const int *fixed;    /* nfixed node indices held at their reference position */
@@ -83,9 +83,13 @@ typedef struct {
     double *inv_mass;    /* nnode, 1/kg */
     double wave_speed;   /* dilatational wave speed sqrt((K + 4G/3)/rho), m/s, unscaled */
     double min_altitude; /* smallest element altitude, m */
-    double dt_critical;  /* min_altitude / wave_speed, s, unscaled */
+    double dt_critical;  /* min_altitude / wave_speed, s, unscaled (DESIGN.md 3's estimate) */
+    /* 2 / (largest element frequency), s, unscaled: a guaranteed stability limit. For linear
+     * tetrahedra with lumped masses it is about 0.7 dt_critical, and steps near dt_critical do
+     * blow up without damping, so the substep derives from this one. */
+    double dt_bound;
     double mass_scale;   /* density factor applied to reach target_dt (1: none) */
-    double dt_stable;    /* largest substep pt_tled_advance takes, s */
+    double dt_stable;    /* largest substep pt_tled_advance takes: safety * dt_bound * sqrt(mass_scale), s */
     /* Nodal gather: the element slots of node n are slot[slot_ptr[n] .. slot_ptr[n+1]-1],
      * ascending; a slot is the offset 3*a*nelem + e of its x force in pt_tled_scratch.fe. */
     int *slot_ptr;       /* nnode + 1 */
@@ -122,7 +126,8 @@ int pt_tled_compile(const pt_tetmesh *mesh, const pt_tled_def *def, pt_tled_mode
                     char *err, size_t errsz);
 void pt_tled_model_free(pt_tled_model *m);
 
-/* At rest in the reference configuration (prescribed displacements applied at load_scale 1). */
+/* At rest in the reference configuration (u = u_prev = 0). Prescribed displacements take effect
+ * with the first advance or solve, so ramp load_scale when they are large. */
 int pt_tled_state_init(const pt_tled_model *m, pt_tled_state *s);
 void pt_tled_state_free(pt_tled_state *s);
 int pt_tled_scratch_init(const pt_tled_model *m, pt_tled_scratch *w, const pt_tled_state *s);
