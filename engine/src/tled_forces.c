@@ -27,22 +27,27 @@ element_block(const pt_tled_model *m, const double *restrict u, double *restrict
         int n3 = en[3 * ne + e];
         double u3x = u[3 * n3], u3y = u[3 * n3 + 1], u3z = u[3 * n3 + 2];
         double X00 = 1, X01 = 0, X02 = 0, X10 = 0, X11 = 1, X12 = 0, X20 = 0, X21 = 0, X22 = 1;
-        for (int a = 0; a < 3; a++) {
-            int na = en[a * ne + e];
-            double dx = u[3 * na] - u3x, dy = u[3 * na + 1] - u3y, dz = u[3 * na + 2] - u3z;
-            double gx = g[(3 * a) * ne + e], gy = g[(3 * a + 1) * ne + e], gz = g[(3 * a + 2) * ne + e];
-            X00 += dx * gx, X01 += dx * gy, X02 += dx * gz;
-            X10 += dy * gx, X11 += dy * gy, X12 += dy * gz;
-            X20 += dz * gx, X21 += dz * gy, X22 += dz * gz;
-        }
+        /* Written out: the vectoriser handles a loop nest with one inner loop at most. */
+#define PT_TLED_CORNER(a)                                                                          \
+    do {                                                                                         \
+        int na = en[(a) * ne + e];                                                               \
+        double dx = u[3 * na] - u3x, dy = u[3 * na + 1] - u3y, dz = u[3 * na + 2] - u3z;         \
+        double gx = g[(3 * (a)) * ne + e], gy = g[(3 * (a) + 1) * ne + e], gz = g[(3 * (a) + 2) * ne + e]; \
+        X00 += dx * gx, X01 += dx * gy, X02 += dx * gz;                                          \
+        X10 += dy * gx, X11 += dy * gy, X12 += dy * gz;                                          \
+        X20 += dz * gx, X21 += dz * gy, X22 += dz * gz;                                          \
+    } while (0)
+        PT_TLED_CORNER(0);
+        PT_TLED_CORNER(1);
+        PT_TLED_CORNER(2);
+#undef PT_TLED_CORNER
         double J = X00 * (X11 * X22 - X12 * X21) - X01 * (X10 * X22 - X12 * X20) + X02 * (X10 * X21 - X11 * X20);
         /* J^(1/3) by three Halley steps from the tangent at 1: full precision for J in [0.5, 2];
          * other J are redone below with cbrt. */
-        double y = 1.0 + (J - 1.0) / 3.0;
-        for (int it = 0; it < 3; it++) {
-            double y3 = y * y * y;
-            y = y * (y3 + 2.0 * J) / (2.0 * y3 + J);
-        }
+        double y = 1.0 + (J - 1.0) / 3.0, y3;
+        y3 = y * y * y, y = y * (y3 + 2.0 * J) / (2.0 * y3 + J);
+        y3 = y * y * y, y = y * (y3 + 2.0 * J) / (2.0 * y3 + J);
+        y3 = y * y * y, y = y * (y3 + 2.0 * J) / (2.0 * y3 + J);
         pb[k] = 1.0 / (y * y);
         Jb[k] = J;
         Xb[0][k] = X00, Xb[1][k] = X01, Xb[2][k] = X02;
@@ -102,16 +107,21 @@ element_block(const pt_tled_model *m, const double *restrict u, double *restrict
         double P22 = X20 * S02 + X21 * S12 + X22 * S22;
         /* f_a = P grad h_a; corner 3 takes minus the sum */
         double sx = 0, sy = 0, sz = 0;
-        for (int c = 0; c < 3; c++) {
-            double gx = g[(3 * c) * ne + e], gy = g[(3 * c + 1) * ne + e], gz = g[(3 * c + 2) * ne + e];
-            double fx = P00 * gx + P01 * gy + P02 * gz;
-            double fy = P10 * gx + P11 * gy + P12 * gz;
-            double fz = P20 * gx + P21 * gy + P22 * gz;
-            fe[(3 * c) * ne + e] = fx;
-            fe[(3 * c + 1) * ne + e] = fy;
-            fe[(3 * c + 2) * ne + e] = fz;
-            sx += fx, sy += fy, sz += fz;
-        }
+#define PT_TLED_FORCE(c)                                                                           \
+    do {                                                                                         \
+        double gx = g[(3 * (c)) * ne + e], gy = g[(3 * (c) + 1) * ne + e], gz = g[(3 * (c) + 2) * ne + e]; \
+        double fx = P00 * gx + P01 * gy + P02 * gz;                                              \
+        double fy = P10 * gx + P11 * gy + P12 * gz;                                              \
+        double fz = P20 * gx + P21 * gy + P22 * gz;                                              \
+        fe[(3 * (c)) * ne + e] = fx;                                                             \
+        fe[(3 * (c) + 1) * ne + e] = fy;                                                         \
+        fe[(3 * (c) + 2) * ne + e] = fz;                                                         \
+        sx += fx, sy += fy, sz += fz;                                                            \
+    } while (0)
+        PT_TLED_FORCE(0);
+        PT_TLED_FORCE(1);
+        PT_TLED_FORCE(2);
+#undef PT_TLED_FORCE
         fe[9 * ne + e] = -sx;
         fe[10 * ne + e] = -sy;
         fe[11 * ne + e] = -sz;
