@@ -1,109 +1,116 @@
-/* Clustering by deepest-first seeds, reduction to four points that span the largest area (as
- * Bullet's btPersistentManifold::sortCachedPoints and Box2D's manifold reduction aim to), and
- * nearest-neighbour matching against the previous manifold. */
+/* Manifolds that persist: each point of the previous step seeds a cluster at its place on body a,
+ * so a contact keeps its id, its friction spring and its membership from step to step; contacts
+ * no old point claims start new clusters, deepest first. Within a cluster, depth-weighted means
+ * make a contact fade in and out continuously as triangles enter and leave it. Beyond
+ * PT_MANIFOLD_MAX clusters the deepest is kept and then those farthest from the points kept
+ * (spreading the support, as Bullet's and Box2D's manifold reductions aim to). */
 #include "contact_manifold.h"
 
 #include <string.h>
 
 typedef struct {
-    pt_vec3 pos, normal;
-    double depth;
+    pt_vec3 pos, normal, sp, sn, tangent;
+    double depth, weight;
+    int id;
 } cluster;
 
-/* One cluster seeded by raw[seed]: absorbs the unused contacts near it whose normals agree. */
-static int grow_cluster(const pt_contact_raw *raw, int nraw, int seed, const pt_manifold_params *p,
-                        unsigned char *used, cluster *out)
+static void absorb(cluster *c, const pt_contact_raw *r)
 {
-    pt_vec3 sp = {0, 0, 0}, sn = {0, 0, 0};
-    double sw = 0, dmax = 0;
-    for (int i = 0; i < nraw; i++) {
-        if (used[i] || raw[i].active != raw[seed].active) continue;
-        pt_vec3 d = ptu_v3_sub(raw[i].pos, raw[seed].pos);
-        if (ptu_v3_dot(d, d) > p->radius * p->radius || ptu_v3_dot(raw[i].normal, raw[seed].normal) < p->cos_angle)
-            continue;
-        used[i] = 1;
-        /* Depth weights make a contact fade in and out continuously as triangles enter and leave. */
-        double w = raw[i].depth;
-        sp = ptu_v3_madd(sp, raw[i].pos, w);
-        sn = ptu_v3_madd(sn, raw[i].normal, w);
-        sw += w;
-        if (raw[i].depth > dmax) dmax = raw[i].depth;
-    }
-    if (!(sw > 0)) return 0;
-    *out = (cluster){ptu_v3_scale(sp, 1.0 / sw), ptu_v3_normalize(sn), dmax};
-    return 1;
+    c->sp = ptu_v3_madd(c->sp, r->pos, r->depth);
+    c->sn = ptu_v3_madd(c->sn, r->normal, r->depth);
+    c->weight += r->depth;
+    if (r->depth > c->depth) c->depth = r->depth;
 }
 
-/* Seeds deepest first. A contact on a smooth seam whose triangle faces the way some face or
- * sharp-feature contact pushes belongs to the same surface and is dropped; the rest cluster on
- * their own (a body on a gentle ridge touches only seams). */
-static int make_clusters(const pt_contact_raw *raw, int nraw, const pt_manifold_params *p, cluster *cl, int maxcl)
+static int agrees(pt_vec3 pos, pt_vec3 normal, const pt_contact_raw *r, const pt_manifold_params *p, double *d2)
 {
-    unsigned char used[PT_MANIFOLD_RAW_MAX];
-    if (nraw > PT_MANIFOLD_RAW_MAX) nraw = PT_MANIFOLD_RAW_MAX;
-    memset(used, 0, (size_t)nraw);
+    pt_vec3 d = ptu_v3_sub(r->pos, pos);
+    *d2 = ptu_v3_dot(d, d);
+    return *d2 <= p->radius * p->radius && ptu_v3_dot(r->normal, normal) >= p->cos_angle;
+}
+
+/* A contact on a smooth seam whose triangle faces the way some face or sharp-feature contact
+ * pushes belongs to that surface and is dropped; the rest count (a body on a gentle ridge
+ * touches only seams). */
+static void drop_covered_seams(const pt_contact_raw *raw, int nraw, const pt_manifold_params *p, unsigned char *used)
+{
     for (int i = 0; i < nraw; i++) {
         if (raw[i].active) continue;
         for (int j = 0; j < nraw && !used[i]; j++)
             if (raw[j].active && ptu_v3_dot(raw[j].normal, raw[i].face) >= p->cos_angle) used[i] = 1;
     }
+}
+
+static int make_clusters(const pt_contact_raw *raw, int nraw, const pt_manifold_params *p, const pt_manifold *prev,
+                         pt_vec3 pos_a, pt_quat quat_a, int *next_id, cluster *cl)
+{
+    unsigned char used[PT_MANIFOLD_RAW_MAX];
+    memset(used, 0, (size_t)nraw);
+    drop_covered_seams(raw, nraw, p, used);
     int ncl = 0;
+    /* Old points first: each raw contact joins the nearest one that agrees with it. */
+    int nprev = prev ? prev->n : 0;
+    pt_vec3 seed[PT_MANIFOLD_MAX];
+    for (int j = 0; j < nprev; j++) {
+        seed[j] = ptu_v3_add(pos_a, ptu_q_rotate(quat_a, prev->pt[j].local_a));
+        cl[j] = (cluster){.id = prev->pt[j].id, .tangent = prev->pt[j].tangent, .normal = prev->pt[j].normal};
+    }
+    for (int i = 0; i < nraw && nprev; i++) {
+        if (used[i]) continue;
+        int best = -1;
+        double bd = 0, d2;
+        for (int j = 0; j < nprev; j++)
+            if (agrees(seed[j], prev->pt[j].normal, &raw[i], p, &d2) && (best < 0 || d2 < bd)) best = j, bd = d2;
+        if (best < 0) continue;
+        used[i] = 1;
+        absorb(&cl[best], &raw[i]);
+    }
+    for (int j = 0; j < nprev; j++)
+        if (cl[j].weight > 0) cl[ncl++] = cl[j];
+    /* Then new clusters, seeded deepest first: face and sharp-feature contacts, then seams. */
     for (int pass = 1; pass >= 0; pass--)
-        while (ncl < maxcl) {
-            int seed = -1;
+        for (;;) {
+            int s = -1;
             for (int i = 0; i < nraw; i++)
-                if (!used[i] && raw[i].active == pass && (seed < 0 || raw[i].depth > raw[seed].depth)) seed = i;
-            if (seed < 0) break;
-            ncl += grow_cluster(raw, nraw, seed, p, used, &cl[ncl]);
-            used[seed] = 1;
+                if (!used[i] && raw[i].active == pass && (s < 0 || raw[i].depth > raw[s].depth)) s = i;
+            if (s < 0) break;
+            cluster c = {.id = -1};
+            double d2;
+            for (int i = 0; i < nraw; i++)
+                if (!used[i] && raw[i].active == pass && agrees(raw[s].pos, raw[s].normal, &raw[i], p, &d2)) {
+                    used[i] = 1;
+                    absorb(&c, &raw[i]);
+                }
+            used[s] = 1;
+            if (c.weight > 0) cl[ncl++] = c;
         }
+    for (int i = 0; i < ncl; i++) {
+        cl[i].pos = ptu_v3_scale(cl[i].sp, 1.0 / cl[i].weight);
+        cl[i].normal = ptu_v3_normalize(cl[i].sn);
+        if (cl[i].id < 0) cl[i].id = (*next_id)++;
+    }
     return ncl;
 }
 
-static double tri_area2(pt_vec3 a, pt_vec3 b, pt_vec3 c)
-{
-    return ptu_v3_norm(ptu_v3_cross(ptu_v3_sub(b, a), ptu_v3_sub(c, a)));
-}
-
-/* Twice the area of the convex hull of a, b, c, d: the largest of the three quadrilaterals. */
-static double quad_area2(pt_vec3 a, pt_vec3 b, pt_vec3 c, pt_vec3 d)
-{
-    pt_vec3 q[3][4] = {{a, b, c, d}, {a, b, d, c}, {a, d, b, c}};
-    double best = 0;
-    for (int k = 0; k < 3; k++) {
-        pt_vec3 s = {0, 0, 0};
-        for (int i = 0; i < 4; i++) s = ptu_v3_add(s, ptu_v3_cross(q[k][i], q[k][(i + 1) % 4]));
-        best = fmax(best, ptu_v3_norm(s));
-    }
-    return best;
-}
-
-/* Picks up to PT_MANIFOLD_MAX clusters: the deepest, the farthest from it, the one that makes the
- * largest triangle, and the one that makes the largest quadrilateral with them. */
 static int reduce(const cluster *cl, int ncl, int *pick)
 {
     if (ncl <= PT_MANIFOLD_MAX) {
         for (int i = 0; i < ncl; i++) pick[i] = i;
         return ncl;
     }
-    int k = 0;
-    pick[k] = 0;
+    double mind[PT_MANIFOLD_RAW_MAX];
+    int first = 0;
     for (int i = 1; i < ncl; i++)
-        if (cl[i].depth > cl[pick[0]].depth) pick[0] = i;
-    for (k = 1; k < PT_MANIFOLD_MAX; k++) {
-        double best = -1;
+        if (cl[i].depth > cl[first].depth) first = i;
+    pick[0] = first;
+    for (int i = 0; i < ncl; i++) mind[i] = ptu_v3_norm(ptu_v3_sub(cl[i].pos, cl[first].pos));
+    for (int k = 1; k < PT_MANIFOLD_MAX; k++) {
         int bi = -1;
-        for (int i = 0; i < ncl; i++) {
-            int taken = 0;
-            for (int j = 0; j < k; j++) taken |= pick[j] == i;
-            if (taken) continue;
-            double score;
-            if (k == 1) score = ptu_v3_norm(ptu_v3_sub(cl[i].pos, cl[pick[0]].pos));
-            else if (k == 2) score = tri_area2(cl[pick[0]].pos, cl[pick[1]].pos, cl[i].pos);
-            else score = quad_area2(cl[pick[0]].pos, cl[pick[1]].pos, cl[pick[2]].pos, cl[i].pos);
-            if (score > best) best = score, bi = i;
-        }
+        for (int i = 0; i < ncl; i++)
+            if (mind[i] > 0 && (bi < 0 || mind[i] > mind[bi])) bi = i;
+        if (bi < 0) return k;
         pick[k] = bi;
+        for (int i = 0; i < ncl; i++) mind[i] = fmin(mind[i], ptu_v3_norm(ptu_v3_sub(cl[i].pos, cl[bi].pos)));
     }
     return PT_MANIFOLD_MAX;
 }
@@ -111,11 +118,11 @@ static int reduce(const cluster *cl, int ncl, int *pick)
 void ptu_manifold_build(const pt_contact_raw *raw, int nraw, const pt_manifold_params *p, const pt_manifold *prev,
                         pt_vec3 pos_a, pt_quat quat_a, int *next_id, pt_manifold *out)
 {
-    cluster cl[PT_MANIFOLD_RAW_MAX];
+    cluster cl[PT_MANIFOLD_RAW_MAX + PT_MANIFOLD_MAX];
     int pick[PT_MANIFOLD_MAX];
-    int ncl = make_clusters(raw, nraw, p, cl, PT_MANIFOLD_RAW_MAX);
+    if (nraw > PT_MANIFOLD_RAW_MAX) nraw = PT_MANIFOLD_RAW_MAX;
+    int ncl = make_clusters(raw, nraw, p, prev, pos_a, quat_a, next_id, cl);
     int n = reduce(cl, ncl, pick);
-    unsigned char taken[PT_MANIFOLD_MAX] = {0};
     out->n = n;
     for (int i = 0; i < n; i++) {
         const cluster *c = &cl[pick[i]];
@@ -124,20 +131,7 @@ void ptu_manifold_build(const pt_contact_raw *raw, int nraw, const pt_manifold_p
         q->normal = c->normal;
         q->depth = c->depth;
         q->local_a = ptu_q_unrotate(quat_a, ptu_v3_sub(c->pos, pos_a));
-        int best = -1;
-        double bd = p->radius * p->radius;
-        for (int j = 0; prev && j < prev->n; j++) {
-            if (taken[j] || ptu_v3_dot(prev->pt[j].normal, c->normal) < p->cos_angle) continue;
-            pt_vec3 d = ptu_v3_sub(prev->pt[j].local_a, q->local_a);
-            if (ptu_v3_dot(d, d) <= bd) bd = ptu_v3_dot(d, d), best = j;
-        }
-        if (best >= 0) {
-            taken[best] = 1;
-            q->id = prev->pt[best].id;
-            q->tangent = prev->pt[best].tangent;
-        } else {
-            q->id = (*next_id)++;
-            q->tangent = ptu_v3(0, 0, 0);
-        }
+        q->tangent = c->tangent;
+        q->id = c->id;
     }
 }

@@ -110,6 +110,8 @@ int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const 
     ptu_convex_ccd_center(c, &center);
     pt_vec3 cc = {center.v[0], center.v[1], center.v[2]};
     int corners = ptu_convex_ncorner(c->shape) > 0;
+    double bound = ptu_convex_bound_radius(c->shape);
+    pt_vec3 origin = c->pos;
     for (int i = 0; i < ncand; i++) {
         int ti = cand[i];
         const int *vi = m->tri + 3 * ti;
@@ -117,6 +119,14 @@ int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const 
         for (int k = 0; k < 3; k++) t.v[k] = ptu_v3_load(m->vert + 3 * vi[k]);
         pt_vec3 nf = ptu_v3_load(m->tri_normal + 3 * ti);
         if (ptu_v3_dot(nf, ptu_v3_sub(cc, t.v[0])) <= 0) continue;
+        /* Cheap rejections before MPR: the body wholly in front of the plane, or farther from
+         * the triangle than its bounding sphere reaches. */
+        pt_vec3 s = ptu_convex_support(c, ptu_v3_neg(nf));
+        double df = ptu_v3_dot(nf, ptu_v3_sub(t.v[0], s));
+        if (df <= 0) continue;
+        int fo;
+        pt_vec3 near = ptu_closest_on_triangle(origin, t.v[0], t.v[1], t.v[2], &fo);
+        if (ptu_v3_norm(ptu_v3_sub(near, origin)) > bound) continue;
         if (corners && corner_contacts(c, &t, nf, ti, out, &nout, cap, &trunc) > 0) continue;
         /* Casting MPR's ray from the triangle's point nearest the body's centre makes it find the
          * face normal over the face and the true edge or vertex normal beside it. */
@@ -125,9 +135,7 @@ int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const 
         ccd_real_t depth;
         ccd_vec3_t dir, pos;
         if (ccdMPRPenetration(&t, c, &ccd, &depth, &dir, &pos) != 0) continue;
-        pt_vec3 s = ptu_convex_support(c, ptu_v3_neg(nf));
-        double df = ptu_v3_dot(nf, ptu_v3_sub(t.v[0], s));
-        if (df > 0 && inside_triangle(ptu_v3_madd(s, nf, df), &t, nf)) {
+        if (inside_triangle(ptu_v3_madd(s, nf, df), &t, nf)) {
             push(out, &nout, cap, &trunc, ptu_v3_madd(s, nf, 0.5 * df), nf, df, ti, PT_FEATURE_FACE, 1, nf);
             continue;
         }

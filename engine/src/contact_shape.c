@@ -6,9 +6,12 @@
 
 int ptu_convex_check(const pt_convex *s, char *err, size_t errsz)
 {
-    static const char *names[] = {"sphere", "capsule", "ellipsoid", "box", "hull"};
-    int nsize = s->type == PTT_CONVEX_SPHERE ? 1 : s->type == PTT_CONVEX_CAPSULE ? 2 : s->type == PTT_CONVEX_HULL ? 0 : 3;
-    if ((unsigned)s->type > PTT_CONVEX_HULL) {
+    static const char *names[] = {"sphere", "capsule", "ellipsoid", "box", "hull", "cylinder"};
+    int nsize = s->type == PTT_CONVEX_SPHERE                                       ? 1
+                : s->type == PTT_CONVEX_CAPSULE || s->type == PTT_CONVEX_CYLINDER ? 2
+                : s->type == PTT_CONVEX_HULL                                       ? 0
+                                                                                   : 3;
+    if ((unsigned)s->type > PTT_CONVEX_CYLINDER) {
         if (err && errsz) snprintf(err, errsz, "shape: unknown type %d", (int)s->type);
         return -1;
     }
@@ -53,6 +56,12 @@ pt_vec3 ptu_convex_support_local(const pt_convex *s, pt_vec3 d)
     }
     case PTT_CONVEX_BOX:
         return ptu_v3(d.x >= 0 ? z[0] : -z[0], d.y >= 0 ? z[1] : -z[1], d.z >= 0 ? z[2] : -z[2]);
+    case PTT_CONVEX_CYLINDER: {
+        double n = sqrt(d.x * d.x + d.z * d.z);
+        pt_vec3 p = n > 0 ? ptu_v3(z[0] * d.x / n, 0, z[0] * d.z / n) : ptu_v3(z[0], 0, 0);
+        p.y = d.y >= 0 ? z[1] : -z[1];
+        return p;
+    }
     case PTT_CONVEX_HULL: {
         int best = 0;
         double bd = -INFINITY;
@@ -91,6 +100,10 @@ void ptu_convex_aabb(const pt_convex_pose *c, double lo[3], double hi[3])
         case PTT_CONVEX_BOX:
             e = fabs(row[0]) * s->size[0] + fabs(row[1]) * s->size[1] + fabs(row[2]) * s->size[2];
             break;
+        case PTT_CONVEX_CYLINDER:
+            /* The rim disc spans r sqrt(1 - a_k^2) along world axis k, a the body y axis. */
+            e = s->size[0] * sqrt(fmax(0.0, 1 - row[1] * row[1])) + fabs(row[1]) * s->size[1];
+            break;
         default: {
             pt_vec3 ax = ptu_v3(k == 0, k == 1, k == 2);
             double up = ptu_v3_dot(ptu_convex_support(c, ax), ax) - p[k];
@@ -110,6 +123,7 @@ double ptu_convex_min_radius(const pt_convex *s)
     switch (s->type) {
     case PTT_CONVEX_SPHERE:
     case PTT_CONVEX_CAPSULE: return s->size[0];
+    case PTT_CONVEX_CYLINDER: return fmin(s->size[0], s->size[1]);
     case PTT_CONVEX_ELLIPSOID:
     case PTT_CONVEX_BOX: return fmin(s->size[0], fmin(s->size[1], s->size[2]));
     case PTT_CONVEX_HULL: {
@@ -123,12 +137,31 @@ double ptu_convex_min_radius(const pt_convex *s)
     return 0;
 }
 
+double ptu_convex_bound_radius(const pt_convex *s)
+{
+    const double *z = s->size;
+    switch (s->type) {
+    case PTT_CONVEX_SPHERE: return z[0];
+    case PTT_CONVEX_CAPSULE: return z[0] + z[1];
+    case PTT_CONVEX_CYLINDER: return sqrt(z[0] * z[0] + z[1] * z[1]);
+    case PTT_CONVEX_ELLIPSOID: return fmax(z[0], fmax(z[1], z[2]));
+    case PTT_CONVEX_BOX: return sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+    case PTT_CONVEX_HULL: {
+        double r = 0;
+        for (int i = 0; i < s->npoint; i++) r = fmax(r, ptu_v3_norm(ptu_v3_load(s->point + 3 * i)));
+        return r;
+    }
+    }
+    return 0;
+}
+
 int ptu_convex_ncorner(const pt_convex *s)
 {
     switch (s->type) {
     case PTT_CONVEX_BOX: return 8;
     case PTT_CONVEX_HULL: return s->npoint;
     case PTT_CONVEX_CAPSULE: return 2;
+    case PTT_CONVEX_CYLINDER: return 16;
     default: return 0;
     }
 }
@@ -139,6 +172,10 @@ pt_vec3 ptu_convex_corner(const pt_convex *s, int i)
 {
     if (s->type == PTT_CONVEX_HULL) return ptu_v3_load(s->point + 3 * i);
     if (s->type == PTT_CONVEX_CAPSULE) return ptu_v3(0, i ? s->size[1] : -s->size[1], 0);
+    if (s->type == PTT_CONVEX_CYLINDER) {
+        double a = 2 * PT_PI * (i % 8) / 8.0;
+        return ptu_v3(s->size[0] * cos(a), i < 8 ? -s->size[1] : s->size[1], s->size[0] * sin(a));
+    }
     return ptu_v3(i & 1 ? s->size[0] : -s->size[0], i & 2 ? s->size[1] : -s->size[1], i & 4 ? s->size[2] : -s->size[2]);
 }
 

@@ -13,6 +13,7 @@ typedef enum {
     PTT_CONVEX_ELLIPSOID,     /* size[0..2] semi-axes along body x, y, z */
     PTT_CONVEX_BOX,           /* size[0..2] half-extents along body x, y, z */
     PTT_CONVEX_HULL,          /* convex hull of npoint points (body frame) */
+    PTT_CONVEX_CYLINDER,      /* size[0] radius, size[1] half-length along body y */
 } ptt_convex;
 
 typedef struct pt_convex {
@@ -40,9 +41,12 @@ pt_vec3 ptu_convex_support(const pt_convex_pose *c, pt_vec3 d);
 void ptu_convex_aabb(const pt_convex_pose *c, double lo[3], double hi[3]);
 /* A length that sets the scale of contact clustering: the smallest half-size of the shape (m). */
 double ptu_convex_min_radius(const pt_convex *s);
+/* Radius of a sphere about the body origin that holds the shape (m). */
+double ptu_convex_bound_radius(const pt_convex *s);
 /* Shapes that rest on several points at once: a box or hull on its corners, a capsule on its two
- * end spheres. ncorner is 8 for a box, npoint for a hull, 2 for a capsule, else 0; corner i is in
- * the body frame; corner_radius is the radius around each corner (the capsule's, else 0). */
+ * end spheres, a cylinder on points of its rims. ncorner is 8 for a box, npoint for a hull, 2 for
+ * a capsule, 16 for a cylinder, else 0; corner i is in the body frame; corner_radius is the
+ * radius around each corner (the capsule's, else 0). */
 int ptu_convex_ncorner(const pt_convex *s);
 pt_vec3 ptu_convex_corner(const pt_convex *s, int i);
 double ptu_convex_corner_radius(const pt_convex *s);

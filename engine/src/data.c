@@ -63,6 +63,7 @@ void pt_reset(const pt_model *m, pt_data *d)
     memset(d->applied_point, 0, sizeof(double) * 3 * PT_MAX_APPLIED);
     memset(d->applied_force, 0, sizeof(double) * 3 * PT_MAX_APPLIED);
     memset(d->applied_left, 0, sizeof(double) * PT_MAX_APPLIED);
+    memset(d->contact_state, 0, sizeof(double) * contact_state_len(m));
 #define ZERO_FIELD(type, name, count) memset(d->name, 0, sizeof(type) * (size_t)(count));
     PT_DERIVED_ARRAYS(ZERO_FIELD)
 #undef ZERO_FIELD

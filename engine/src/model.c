@@ -4,6 +4,7 @@
 #include "bushing_fields.h"
 #include "state_fields.h"
 #include "partus/param.h"
+#include "contact_model.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -161,6 +162,10 @@ pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
         l->end = s->load[i].end;
     }
 
+    if (contact_compile(m, &s->contact, &m->contact, err, errsz) < 0) {
+        pt_model_free(m);
+        return NULL;
+    }
     if (model_build_params(m, bushing_p) < 0) goto oom;
     model_build_layout(m);
     return m;
@@ -182,6 +187,7 @@ void pt_model_free(pt_model *m)
                       m->bushing_child_quat, m->bushing_rest_length, m->bushing_distance,
                       m->bushing_param_adr, m->load, m->param_info, m->param_default};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) free(arrays[i]);
+    contact_model_free(m->contact);
     free(m);
 }
 

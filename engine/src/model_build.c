@@ -79,5 +79,5 @@ void model_build_layout(pt_model *m)
 #undef HASH_FIELD
     m->layout_hash = h;
     /* rollback copy of the state plus the rigid-body system, each 64-byte aligned */
-    m->arena_size = (pt_state_bytes(m) + 64) + rigid_system_bytes(m) + 256;
+    m->arena_size = (pt_state_bytes(m) + 64) + rigid_system_bytes(m) + 256 + contact_arena_bytes(m);
 }

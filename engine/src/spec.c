@@ -10,7 +10,7 @@
 #include <string.h>
 
 static const char *const top_keys[] = {"name", "description", "time_step_s", "duration_s",
-                                       "gravity", "bodies", "neck", "loads", NULL};
+                                       "gravity", "bodies", "neck", "loads", "contact", NULL};
 static const char *const body_keys[] = {"name", "mass_kg", "inertia_kg_m2", "linear_damping_ns_per_m",
                                         "rotational_damping_nms_per_deg", "position_m", "orientation",
                                         "com_m", "velocity_m_per_s", "angular_velocity_deg_per_s",
@@ -229,6 +229,12 @@ static void read_top(json_t *root, pt_spec *s, spec_errors *e)
             if (ld->frame_neck && !s->has_neck)
                 spec_errorf(e, p, "frame 'neck' needs a neck section");
         }
+    }
+
+    json_t *contact = json_object_get(root, "contact");
+    if (contact) {
+        spec_read_contact(contact, s->data_dir, &s->contact, e);
+        spec_check_contact_bodies(s, e);
     }
 }
 

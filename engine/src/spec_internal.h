@@ -4,6 +4,7 @@
 
 #include "partus/model.h"
 #include "spec_read.h"
+#include "contact_spec.h"
 
 #define PT_SPEC_MAX_BODY 16
 #define PT_SPEC_MAX_LOAD 32
@@ -53,6 +54,7 @@ struct pt_spec {
     spec_neck neck;
     int nload;
     spec_load load[PT_SPEC_MAX_LOAD];
+    spec_contact contact;   /* contact.enabled = 0 when the scenario has no contact section */
     char data_dir[512];
 };
 

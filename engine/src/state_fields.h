@@ -5,6 +5,7 @@
 #define PARTUS_STATE_FIELDS_H
 
 #include "partus/data.h"
+#include "contact_model.h"
 
 /* integration state and inputs: hashed, snapshotted, rolled back */
 #define PT_STATE_SCALARS(X) \
@@ -21,7 +22,8 @@
     X(int32_t, applied_body, PT_MAX_APPLIED)        \
     X(double, applied_point, 3 * PT_MAX_APPLIED)    \
     X(double, applied_force, 3 * PT_MAX_APPLIED)    \
-    X(double, applied_left, PT_MAX_APPLIED)
+    X(double, applied_left, PT_MAX_APPLIED)         \
+    X(double, contact_state, contact_state_len(m))
 
 /* derived by pt_step: recomputable, not part of the state */
 #define PT_DERIVED_ARRAYS(X)                        \
@@ -30,7 +32,8 @@
     X(double, bushing_angle, 3 * m->nbushing)       \
     X(double, bushing_torque, 3 * m->nbushing)      \
     X(double, bushing_force, 3 * m->nbushing)       \
-    X(double, bushing_stretch, 3 * m->nbushing)
+    X(double, bushing_stretch, 3 * m->nbushing)     \
+    X(double, contact_force, contact_force_len(m))
 
 /* Bytes of the state (scalars and arrays) of models like m. */
 size_t pt_state_bytes(const pt_model *m);

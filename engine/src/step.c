@@ -1,6 +1,7 @@
 /* pt_step: one time step of the scene (DESIGN.md 3, step pipeline). */
 #include "arena.h"
 #include "bushing.h"
+#include "contact_step.h"
 #include "rigid_system.h"
 #include "state_fields.h"
 #include "partus/step.h"
@@ -93,6 +94,7 @@ void pt_step(const pt_model *m, pt_data *d)
     scenario_loads(&s);
     applied_forces(&s);
     for (int b = 0; b < m->nbushing; b++) bushing_apply(&s, b);
+    if (m->contact) contact_apply(&s);
     int ok = rigid_system_solve(&s) == 0 && state_is_finite(m, d);
 
     if (!ok) {

@@ -131,25 +131,44 @@ static void ids_persist(void)
     CHECK_EQ_INT(next, 5);
 }
 
-/* More than four clusters reduce to the deepest and the three that span the most area. */
+/* More clusters than a manifold holds: the deepest is kept, then those farthest from the kept
+ * ones, so the outline of the patch survives. */
 static void reduction_keeps_the_outline(void)
 {
     const pt_manifold_params mp = {0.005, 0.94};
-    pt_contact_raw r[9];
+    pt_contact_raw r[25];
     int k = 0;
-    for (int i = -1; i <= 1; i++)
-        for (int j = -1; j <= 1; j++) r[k++] = raw_at(0.04 * i, 0.03 * j, i == 0 && j == 0 ? 2e-3 : 1e-3);
+    for (int i = -2; i <= 2; i++)
+        for (int j = -2; j <= 2; j++) r[k++] = raw_at(0.02 * i, 0.015 * j, i == 0 && j == 0 ? 2e-3 : 1e-3);
     pt_manifold mf;
     int next = 0;
-    ptu_manifold_build(r, 9, &mp, NULL, ptu_v3(0, 0.05, 0), ptu_q_identity(), &next, &mf);
-    CHECK_EQ_INT(mf.n, 4);
-    CHECK_NEAR(mf.pt[0].depth, 2e-3, 0); /* the deepest is kept first */
-    /* the other three are corners of the 8 cm x 6 cm outline */
-    for (int i = 1; i < 4; i++) {
-        CHECK_NEAR(fabs(mf.pt[i].pos.x), 0.04, 1e-15);
-        CHECK_NEAR(fabs(mf.pt[i].pos.z), 0.03, 1e-15);
-    }
+    ptu_manifold_build(r, 25, &mp, NULL, ptu_v3(0, 0.05, 0), ptu_q_identity(), &next, &mf);
+    CHECK_EQ_INT(mf.n, PT_MANIFOLD_MAX);
+    CHECK_NEAR(mf.pt[0].depth, 2e-3, 0);
+    int corners = 0;
+    for (int i = 0; i < mf.n; i++) corners += fabs(mf.pt[i].pos.x) > 0.039 && fabs(mf.pt[i].pos.z) > 0.029;
+    CHECK_EQ_INT(corners, 4);
+}
+
+/* A point seeded by the previous step keeps the raw contacts near it even when a deeper contact
+ * appears within the merge radius: membership does not jump. */
+static void seeds_hold_their_members(void)
+{
+    const pt_manifold_params mp = {0.01, 0.94};
+    pt_contact_raw r[2] = {raw_at(0, 0, 1e-3), raw_at(0.012, 0, 1e-3)};
+    pt_manifold m0, m1;
+    int next = 0;
+    ptu_manifold_build(r, 2, &mp, NULL, ptu_v3(0, 0.05, 0), ptu_q_identity(), &next, &m0);
+    CHECK_EQ_INT(m0.n, 2);
+    pt_contact_raw s[3] = {raw_at(0, 0, 1e-3), raw_at(0.012, 0, 1e-3), raw_at(0.006, 0, 3e-3)};
+    ptu_manifold_build(s, 3, &mp, &m0, ptu_v3(0, 0.05, 0), ptu_q_identity(), &next, &m1);
+    CHECK_EQ_INT(m1.n, 2);
+    CHECK_EQ_INT(next, 2);
+    /* the new deep contact lies 6 mm from both seeds and joins the first (nearest, tie to the first) */
+    CHECK_NEAR(m1.pt[0].depth, 3e-3, 0);
+    CHECK_NEAR(m1.pt[1].pos.x, 0.012, 1e-15);
 }
 
 CHECK_MAIN("contact_force", CASE(normal_spring_and_damper), CASE(stick_then_slip), CASE(wrenches_balance),
-           CASE(params_checked), CASE(ids_persist), CASE(reduction_keeps_the_outline))
+           CASE(params_checked), CASE(ids_persist), CASE(reduction_keeps_the_outline),
+           CASE(seeds_hold_their_members))

@@ -56,32 +56,33 @@ static void sphere_anywhere_on_floor(void)
     ptu_trimesh_free(&m);
 }
 
-static double quad_area(const pt_manifold *mf)
+/* Area of the convex hull of the manifold's points in the x-z plane (gift wrapping). */
+static double hull_area(const pt_manifold *mf)
 {
-    /* Area of the convex hull of four points in the x-z plane (shoelace after angular sort). */
-    double cx = 0, cz = 0;
-    for (int i = 0; i < mf->n; i++) cx += mf->pt[i].pos.x / mf->n, cz += mf->pt[i].pos.z / mf->n;
-    int order[4] = {0, 1, 2, 3};
-    for (int i = 0; i < mf->n; i++)
-        for (int j = i + 1; j < mf->n; j++) {
-            double ai = atan2(mf->pt[order[i]].pos.z - cz, mf->pt[order[i]].pos.x - cx);
-            double aj = atan2(mf->pt[order[j]].pos.z - cz, mf->pt[order[j]].pos.x - cx);
-            if (aj < ai) {
-                int t = order[i];
-                order[i] = order[j];
-                order[j] = t;
-            }
+    int start = 0, hull[PT_MANIFOLD_MAX + 1], nh = 0;
+    for (int i = 1; i < mf->n; i++)
+        if (mf->pt[i].pos.x < mf->pt[start].pos.x) start = i;
+    int cur = start;
+    do {
+        hull[nh++] = cur;
+        int next = (cur + 1) % mf->n;
+        for (int i = 0; i < mf->n; i++) {
+            const pt_vec3 *o = &mf->pt[cur].pos, *a = &mf->pt[next].pos, *b = &mf->pt[i].pos;
+            double cr = (a->x - o->x) * (b->z - o->z) - (a->z - o->z) * (b->x - o->x);
+            if (cr < 0) next = i;
         }
-    double a = 0;
-    for (int i = 0; i < mf->n; i++) {
-        const pt_vec3 *p = &mf->pt[order[i]].pos, *q = &mf->pt[order[(i + 1) % mf->n]].pos;
-        a += p->x * q->z - q->x * p->z;
+        cur = next;
+    } while (cur != start && nh <= PT_MANIFOLD_MAX);
+    double area = 0;
+    for (int i = 0; i < nh; i++) {
+        const pt_vec3 *p = &mf->pt[hull[i]].pos, *q = &mf->pt[hull[(i + 1) % nh]].pos;
+        area += p->x * q->z - q->x * p->z;
     }
-    return 0.5 * fabs(a);
+    return 0.5 * fabs(area);
 }
 
-/* A box rests on its four bottom corners, on coarse triangles (corners inside them) and on fine
- * ones (floor vertices inside the box). */
+/* A box rests on its four bottom corners on coarse triangles (corners inside them), and on fine
+ * ones on points spread over its footprint (floor vertices inside the box). */
 static void box_on_floor_four_corners(void)
 {
     double hx = 0.03, hy = 0.02, hz = 0.04, depth = 1e-3;
@@ -92,10 +93,11 @@ static void box_on_floor_four_corners(void)
         CHECK_EQ_INT(fine ? ptu_trimesh_grid(&m, 100, 100, 1.0, 1.0) : ptu_trimesh_grid(&m, 2, 2, 1.0, 1.0), 0);
         CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
         pt_quat yaw = ptu_q_axis_angle(ptu_v3(0, 1, 0), 30 * PT_DEG);
-        pt_convex_pose c = {&s, ptu_v3(0.0123, hy - depth, -0.0071), yaw};
+        pt_convex_pose c = {&s, ptu_v3(0.2123, hy - depth, 0.1929), yaw}; /* no floor vertex under it */
         pt_manifold mf;
         collide(&c, &m, &b, &mf);
-        CHECK_EQ_INT(mf.n, 4);
+        if (fine) CHECK_MSG(mf.n >= 4, "%d points", mf.n);
+        else CHECK_EQ_INT(mf.n, 4);
         for (int i = 0; i < mf.n; i++) {
             CHECK_NEAR(mf.pt[i].depth, depth, 1e-12);
             CHECK_NEAR(mf.pt[i].normal.y, 1.0, 1e-12);
@@ -103,8 +105,8 @@ static void box_on_floor_four_corners(void)
         double footprint = 4 * hx * hz;
         /* On the fine floor the points are clusters averaged over the 1 cm merge radius, one grid
          * spacing, so they sit up to a spacing inside the corners. */
-        if (fine) CHECK_MSG(quad_area(&mf) > 0.5 * footprint, "area %g of %g", quad_area(&mf), footprint);
-        else CHECK_NEAR(quad_area(&mf), footprint, 1e-12);
+        if (fine) CHECK_MSG(hull_area(&mf) > 0.5 * footprint, "area %g of %g", hull_area(&mf), footprint);
+        else CHECK_NEAR(hull_area(&mf), footprint, 1e-12);
         ptu_bvh_free(&b);
         ptu_trimesh_free(&m);
     }

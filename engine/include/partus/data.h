@@ -24,6 +24,8 @@ typedef struct pt_data {
     double *applied_force;  /* PT_MAX_APPLIED x 3, world, N */
     double *applied_left;   /* PT_MAX_APPLIED, s remaining */
     int64_t warnings;       /* numerical trouble seen (rolled-back steps) */
+    double *contact_state;  /* contact manifolds and friction springs (engine/src/contact_step.c);
+                               read them with pt_contact_get (partus/contact.h) */
 
     /* ---- derived by the last pt_step ---- */
     double *body_force;     /* nbody x 3, total force of the last step, N */
@@ -32,6 +34,7 @@ typedef struct pt_data {
     double *bushing_torque; /* nbushing x 3, N m on the child, in [bend, twist, lateral] axes */
     double *bushing_force;  /* nbushing x 3, N on the child, parent anchor axes */
     double *bushing_stretch;/* nbushing x 3, m, child anchor offset from rest, parent anchor axes */
+    double *contact_force;  /* contact forces of the last step (pt_contact_get) */
 
     /* ---- storage ---- */
     void *storage;          /* the one allocation behind every array above (owned) */

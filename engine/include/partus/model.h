@@ -121,6 +121,9 @@ typedef struct pt_model {
     int *bushing_param_adr; /* nbushing, first index of the bushing's block in param */
     int *body_param_adr;    /* nbody, first of the body's two damping parameters in param */
 
+    struct pt_contact_model *contact; /* collision meshes and body pairs (engine/src/contact_model.h),
+                               NULL when the scenario has no contact section */
+
     size_t arena_size;      /* bytes of scratch that pt_step may use */
     unsigned long long layout_hash; /* identifies the state layout for snapshots */
 } pt_model;

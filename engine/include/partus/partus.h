@@ -15,6 +15,7 @@
 #include "partus/param.h"
 #include "partus/state.h"
 #include "partus/metrics.h"
+#include "partus/contact.h"
 
 /* Library version, "major.minor.patch". */
 const char *pt_version(void);
