@@ -32,7 +32,8 @@ static pt_vec3 point_vel(const pt_contact_body *b, pt_vec3 p)
 }
 
 void ptu_contact_forces(const pt_contact_params *p, pt_manifold *mf, double dt, const pt_contact_body *a,
-                        const pt_contact_body *b, pt_wrench *on_a, pt_wrench *on_b, pt_vec3 *point_force)
+                        const pt_contact_body *b, pt_wrench *on_a, pt_wrench *on_b, pt_vec3 *point_force,
+                        pt_contact_gain *gain)
 {
     for (int i = 0; i < mf->n; i++) {
         pt_manifold_point *q = &mf->pt[i];
@@ -42,10 +43,22 @@ void ptu_contact_forces(const pt_contact_params *p, pt_manifold *mf, double dt, 
         pt_vec3 vt = ptu_v3_madd(v, n, -vn);
         double fn = p->stiffness * q->depth - p->damping * vn;
         pt_vec3 ft = {0, 0, 0};
-        if (fn <= 0) {
+        pt_contact_gain g = {0, 0, 0, 0};
+        int shown = 1;
+        if (q->depth <= 0) {
+            q->tangent = ptu_v3(0, 0, 0);
+            fn = 0;
+            shown = 0;
+            if (q->depth - dt * vn > 0) {
+                fn = p->stiffness * q->depth;
+                g.kn = p->stiffness;
+            }
+        } else if (fn <= 0) {
             fn = 0;
             q->tangent = ptu_v3(0, 0, 0);
         } else {
+            g.kn = p->stiffness;
+            g.cn = p->damping;
             /* Keep the stretch in the current tangent plane, at its length, as the normal turns. */
             pt_vec3 s = q->tangent;
             double len = ptu_v3_norm(s);
@@ -58,14 +71,18 @@ void ptu_contact_forces(const pt_contact_params *p, pt_manifold *mf, double dt, 
             if (fm > fmax) {
                 ft = ptu_v3_scale(ft, fmax / fm);
                 s = p->tangent_stiffness > 0 ? ptu_v3_scale(ft, -1.0 / p->tangent_stiffness) : ptu_v3(0, 0, 0);
+            } else {
+                g.kt = p->tangent_stiffness;
+                g.ct = p->tangent_damping;
             }
             q->tangent = s;
         }
+        if (gain) gain[i] = g;
         pt_vec3 f = ptu_v3_madd(ft, n, fn);
         on_a->force = ptu_v3_add(on_a->force, f);
         on_a->torque = ptu_v3_add(on_a->torque, ptu_v3_cross(ptu_v3_sub(q->pos, a->pos), f));
         on_b->force = ptu_v3_sub(on_b->force, f);
         on_b->torque = ptu_v3_sub(on_b->torque, ptu_v3_cross(ptu_v3_sub(q->pos, b->pos), f));
-        if (point_force) point_force[i] = f;
+        if (point_force) point_force[i] = shown ? f : ptu_v3(0, 0, 0);
     }
 }

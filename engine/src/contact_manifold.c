@@ -16,10 +16,10 @@ typedef struct {
 
 static void absorb(cluster *c, const pt_contact_raw *r)
 {
-    c->sp = ptu_v3_madd(c->sp, r->pos, r->depth);
-    c->sn = ptu_v3_madd(c->sn, r->normal, r->depth);
-    c->weight += r->depth;
-    if (r->depth > c->depth) c->depth = r->depth;
+    if (c->weight == 0 || r->depth > c->depth) c->depth = r->depth;
+    c->sp = ptu_v3_madd(c->sp, r->pos, r->weight);
+    c->sn = ptu_v3_madd(c->sn, r->normal, r->weight);
+    c->weight += r->weight;
 }
 
 static int agrees(pt_vec3 pos, pt_vec3 normal, const pt_contact_raw *r, const pt_manifold_params *p, double *d2)

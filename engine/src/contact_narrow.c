@@ -52,14 +52,17 @@ static double box_exit(const pt_convex_pose *c, pt_vec3 p, pt_vec3 n, int *insid
     return t;
 }
 
-static int push(pt_contact_raw *out, int *n, int cap, int *trunc, pt_vec3 pos, pt_vec3 nrm, double depth, int tri,
-                int feature, int active, pt_vec3 face)
+/* depth and pos are those of the grown shape; the contact reports the true depth and the point
+ * midway between the true surfaces. */
+static int push(pt_contact_raw *out, int *n, int cap, int *trunc, double margin, pt_vec3 pos, pt_vec3 nrm, double depth,
+                int tri, int feature, int active, pt_vec3 face)
 {
     if (*n >= cap) {
         *trunc = 1;
         return 0;
     }
-    out[(*n)++] = (pt_contact_raw){pos, nrm, depth, tri, feature, active, face};
+    out[(*n)++] = (pt_contact_raw){ptu_v3_madd(pos, nrm, 0.5 * margin), nrm, depth - margin, tri, feature, depth,
+                                   active, face};
     return 1;
 }
 
@@ -74,17 +77,17 @@ static int corner_contacts(const pt_convex_pose *c, const tri_obj *t, pt_vec3 n,
     double rad = ptu_convex_corner_radius(c->shape);
     for (int i = 0; i < nc; i++) {
         pt_vec3 v = ptu_v3_add(c->pos, ptu_q_rotate(c->quat, ptu_convex_corner(c->shape, i)));
-        v = ptu_v3_madd(v, n, -rad);
+        v = ptu_v3_madd(v, n, -rad - c->margin);
         double d = ptu_v3_dot(n, ptu_v3_sub(t->v[0], v));
         if (!(d > 0) || !inside_triangle(ptu_v3_madd(v, n, d), t, n)) continue;
-        added += push(out, nout, cap, trunc, ptu_v3_madd(v, n, 0.5 * d), n, d, tri, PT_FEATURE_FACE, 1, n);
+        added += push(out, nout, cap, trunc, c->margin, ptu_v3_madd(v, n, 0.5 * d), n, d, tri, PT_FEATURE_FACE, 1, n);
     }
     if (c->shape->type == PTT_CONVEX_BOX)
         for (int k = 0; k < 3; k++) {
             int in;
-            double d = box_exit(c, t->v[k], n, &in);
+            double d = box_exit(c, ptu_v3_madd(t->v[k], n, c->margin), n, &in);
             if (!in || !(d > 0)) continue;
-            added += push(out, nout, cap, trunc, ptu_v3_madd(t->v[k], n, -0.5 * d), n, d, tri, PT_FEATURE_VERT0 + k, 1, n);
+            added += push(out, nout, cap, trunc, c->margin, ptu_v3_madd(t->v[k], n, -0.5 * d), n, d, tri, PT_FEATURE_VERT0 + k, 1, n);
         }
     return added;
 }
@@ -110,7 +113,7 @@ int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const 
     ptu_convex_ccd_center(c, &center);
     pt_vec3 cc = {center.v[0], center.v[1], center.v[2]};
     int corners = ptu_convex_ncorner(c->shape) > 0;
-    double bound = ptu_convex_bound_radius(c->shape);
+    double bound = ptu_convex_bound_radius(c->shape) + c->margin;
     pt_vec3 origin = c->pos;
     for (int i = 0; i < ncand; i++) {
         int ti = cand[i];
@@ -136,7 +139,7 @@ int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const 
         ccd_vec3_t dir, pos;
         if (ccdMPRPenetration(&t, c, &ccd, &depth, &dir, &pos) != 0) continue;
         if (inside_triangle(ptu_v3_madd(s, nf, df), &t, nf)) {
-            push(out, &nout, cap, &trunc, ptu_v3_madd(s, nf, 0.5 * df), nf, df, ti, PT_FEATURE_FACE, 1, nf);
+            push(out, &nout, cap, &trunc, c->margin, ptu_v3_madd(s, nf, 0.5 * df), nf, df, ti, PT_FEATURE_FACE, 1, nf);
             continue;
         }
         pt_vec3 nm = ptu_v3_normalize(ptu_v3(dir.v[0], dir.v[1], dir.v[2]));
@@ -153,7 +156,7 @@ int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const 
             int v = f - PT_FEATURE_VERT0;
             active = (m->edge_flags[3 * ti + v] | m->edge_flags[3 * ti + (v + 2) % 3]) & PT_EDGE_ACTIVE;
         }
-        push(out, &nout, cap, &trunc, ptu_v3(pos.v[0], pos.v[1], pos.v[2]), nm, depth, ti, f, active != 0, nf);
+        push(out, &nout, cap, &trunc, c->margin, ptu_v3(pos.v[0], pos.v[1], pos.v[2]), nm, depth, ti, f, active != 0, nf);
     }
     if (truncated) *truncated = trunc;
     return nout;

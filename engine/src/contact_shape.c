@@ -78,7 +78,8 @@ pt_vec3 ptu_convex_support_local(const pt_convex *s, pt_vec3 d)
 pt_vec3 ptu_convex_support(const pt_convex_pose *c, pt_vec3 d)
 {
     pt_vec3 l = ptu_convex_support_local(c->shape, ptu_q_unrotate(c->quat, d));
-    return ptu_v3_add(c->pos, ptu_q_rotate(c->quat, l));
+    pt_vec3 p = ptu_v3_add(c->pos, ptu_q_rotate(c->quat, l));
+    return c->margin > 0 ? ptu_v3_madd(p, ptu_v3_normalize(d), c->margin) : p;
 }
 
 void ptu_convex_aabb(const pt_convex_pose *c, double lo[3], double hi[3])
@@ -113,8 +114,8 @@ void ptu_convex_aabb(const pt_convex_pose *c, double lo[3], double hi[3])
             continue;
         }
         }
-        lo[k] = p[k] - e;
-        hi[k] = p[k] + e;
+        lo[k] = p[k] - e - c->margin;
+        hi[k] = p[k] + e + c->margin;
     }
 }
 

@@ -23,11 +23,13 @@ typedef struct pt_convex {
     const double *point; /* npoint x 3, m, body frame; hull only; owned by the caller */
 } pt_convex;
 
-/* A shape placed in some frame: position and orientation of its body frame there. */
+/* A shape placed in some frame: position and orientation of its body frame there, grown by a
+ * margin (m, >= 0) in every direction (the shape's Minkowski sum with a ball). */
 typedef struct {
     const pt_convex *shape;
     pt_vec3 pos;
     pt_quat quat;
+    double margin;
 } pt_convex_pose;
 
 /* Checks sizes and points; returns 0 or -1 with a message naming the bad field. */
@@ -35,9 +37,9 @@ int ptu_convex_check(const pt_convex *s, char *err, size_t errsz);
 
 /* Farthest point of the shape along direction d (body frame, need not be unit). */
 pt_vec3 ptu_convex_support_local(const pt_convex *s, pt_vec3 d);
-/* The same for a placed shape, in the frame it is placed in. */
+/* The same for a placed shape (margin included), in the frame it is placed in. */
 pt_vec3 ptu_convex_support(const pt_convex_pose *c, pt_vec3 d);
-/* Bounding box of a placed shape. */
+/* Bounding box of a placed shape, margin included. */
 void ptu_convex_aabb(const pt_convex_pose *c, double lo[3], double hi[3]);
 /* A length that sets the scale of contact clustering: the smallest half-size of the shape (m). */
 double ptu_convex_min_radius(const pt_convex *s);

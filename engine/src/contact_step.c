@@ -77,8 +77,14 @@ static void apply_pair(rigid_system *s, int p, int *cand, pt_contact_raw *raw)
     /* The mesh frame in the world, and the convex placed in the mesh frame. */
     pt_quat qm = ptu_q_mul(qb, ptu_q_load(mesh->quat));
     pt_vec3 tm = ptu_v3_add(pb, ptu_q_rotate(qb, ptu_v3_load(mesh->pos)));
-    pt_convex_pose cp = {&cm->convex[cm->pair_convex[p]], ptu_q_unrotate(qm, ptu_v3_sub(pa, tm)),
-                         ptu_q_normalize(ptu_q_mul(ptu_q_conj(qm), qa))};
+    const pt_convex *shape = &cm->convex[cm->pair_convex[p]];
+    pt_contact_body ma = motion(d, a), mb = motion(d, b);
+    /* Gaps the bodies can close within the step become speculative contacts: no tunnelling. */
+    double ra_max = ptu_convex_bound_radius(shape);
+    double reach = ptu_v3_norm(ptu_v3_sub(ma.vel, mb.vel)) + ptu_v3_norm(ma.angvel) * ra_max +
+                   ptu_v3_norm(mb.angvel) * (ptu_v3_norm(ptu_v3_sub(ma.pos, mb.pos)) + ra_max);
+    pt_convex_pose cp = {shape, ptu_q_unrotate(qm, ptu_v3_sub(pa, tm)), ptu_q_normalize(ptu_q_mul(ptu_q_conj(qm), qa)),
+                         reach * m->dt};
     int n = ptu_collide_convex_mesh(&cp, &mesh->mesh, &mesh->bvh, cand, cm->cand_cap, raw, PT_MANIFOLD_RAW_MAX, NULL);
     for (int i = 0; i < n; i++) {
         raw[i].pos = ptu_v3_add(tm, ptu_q_rotate(qm, raw[i].pos));
@@ -92,24 +98,20 @@ static void apply_pair(rigid_system *s, int p, int *cand, pt_contact_raw *raw)
     ptu_manifold_build(raw, n, &cm->pair_merge[p], &prev, pa, qa, &next_id, &mf);
     d->contact_state[0] = next_id;
 
-    pt_contact_body ma = motion(d, a), mb = motion(d, b);
     pt_wrench wa = {{0, 0, 0}, {0, 0, 0}}, wb = {{0, 0, 0}, {0, 0, 0}};
     pt_vec3 f[PT_MANIFOLD_MAX];
-    ptu_contact_forces(&cm->params, &mf, m->dt, &ma, &mb, &wa, &wb, f);
+    pt_contact_gain g[PT_MANIFOLD_MAX];
+    ptu_contact_forces(&cm->params, &mf, m->dt, &ma, &mb, &wa, &wb, f, g);
     rigid_system_wrench(s, a, wa.force, wa.torque);
     rigid_system_wrench(s, b, wb.force, wb.torque);
     double *fout = d->contact_force + (size_t)p * PT_MANIFOLD_MAX * 3;
     memset(fout, 0, PT_MANIFOLD_MAX * 3 * sizeof(double));
-    const pt_contact_params *cp_ = &cm->params;
     for (int i = 0; i < mf.n; i++) {
         ptu_v3_store(fout + 3 * i, f[i]);
+        if (g[i].kn == 0) continue;
         pt_vec3 nrm = mf.pt[i].normal;
-        double fn = ptu_v3_dot(f[i], nrm);
-        if (!(fn > 0)) continue;
-        double ft = ptu_v3_norm(ptu_v3_madd(f[i], nrm, -fn));
-        int stick = ft < cp_->friction * fn * (1 - 1e-9);
-        pt_mat3 K = outer_split(nrm, cp_->stiffness, stick ? cp_->tangent_stiffness : 0);
-        pt_mat3 D = outer_split(nrm, cp_->damping, stick ? cp_->tangent_damping : 0);
+        pt_mat3 K = outer_split(nrm, g[i].kn, g[i].kt);
+        pt_mat3 D = outer_split(nrm, g[i].cn, g[i].ct);
         pt_vec3 ra = ptu_v3_sub(mf.pt[i].pos, ma.pos), rb = ptu_v3_sub(mf.pt[i].pos, mb.pos);
         /* The coupling's force acts on its second body: the convex one. */
         rigid_system_point_coupling(s, b, rb, a, ra, K, D);

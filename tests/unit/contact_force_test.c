@@ -24,14 +24,14 @@ static void normal_spring_and_damper(void)
     pt_contact_body g = {ptu_v3(0, 0, 0), ptu_v3(0, 0, 0), ptu_v3(0, 0, 0)};
     pt_wrench wa = {0}, wb = {0};
     pt_vec3 f;
-    ptu_contact_forces(&P, &mf, 1e-3, &a, &g, &wa, &wb, &f);
+    ptu_contact_forces(&P, &mf, 1e-3, &a, &g, &wa, &wb, &f, NULL);
     CHECK_NEAR(f.y, 1e4 * 1e-3 + 20 * 0.1, 1e-12);
     CHECK_NEAR(wa.force.y, f.y, 0);
     CHECK_NEAR(wb.force.y, -f.y, 0);
     /* Separating fast: the damper would pull; the contact gives no force instead. */
     a.vel = ptu_v3(0, 2, 0);
     memset(&wa, 0, sizeof wa);
-    ptu_contact_forces(&P, &mf, 1e-3, &a, &g, &wa, &wb, &f);
+    ptu_contact_forces(&P, &mf, 1e-3, &a, &g, &wa, &wb, &f, NULL);
     CHECK_NEAR(f.y, 0, 0);
     CHECK_NEAR(ptu_v3_norm(wa.force), 0, 0);
 }
@@ -47,7 +47,7 @@ static void stick_then_slip(void)
     for (int step = 1; step <= 400; step++) {
         pt_wrench wa = {0}, wb = {0};
         pt_vec3 f;
-        ptu_contact_forces(&P, &mf, dt, &a, &g, &wa, &wb, &f);
+        ptu_contact_forces(&P, &mf, dt, &a, &g, &wa, &wb, &f, NULL);
         double stick = 5e3 * v * dt * step + 2 * v;
         double want = stick < 0.5 * fn ? stick : 0.5 * fn;
         CHECK_NEAR(-f.x, want, 1e-9);
@@ -58,7 +58,7 @@ static void stick_then_slip(void)
     a.vel = ptu_v3(-v, 0, 0);
     pt_wrench wa = {0}, wb = {0};
     pt_vec3 f;
-    ptu_contact_forces(&P, &mf, dt, &a, &g, &wa, &wb, &f);
+    ptu_contact_forces(&P, &mf, dt, &a, &g, &wa, &wb, &f, NULL);
     CHECK_NEAR(f.x, -0.5 * fn + 5e3 * v * dt + 2 * v, 1e-9);
 }
 
@@ -71,13 +71,36 @@ static void wrenches_balance(void)
     pt_contact_body a = {ptu_v3(0, 0.04, 0), ptu_v3(0.2, -0.1, 0.05), ptu_v3(1, 2, -3)};
     pt_contact_body b = {ptu_v3(0.5, -0.3, 0.1), ptu_v3(-0.05, 0, 0.02), ptu_v3(0.3, 0, 0.1)};
     pt_wrench wa = {0}, wb = {0};
-    ptu_contact_forces(&P, &mf, 1e-3, &a, &b, &wa, &wb, NULL);
+    ptu_contact_forces(&P, &mf, 1e-3, &a, &b, &wa, &wb, NULL, NULL);
     pt_vec3 fsum = ptu_v3_add(wa.force, wb.force);
     CHECK_NEAR(ptu_v3_norm(fsum), 0, 1e-12);
     pt_vec3 La = ptu_v3_add(wa.torque, ptu_v3_cross(a.pos, wa.force));
     pt_vec3 Lb = ptu_v3_add(wb.torque, ptu_v3_cross(b.pos, wb.force));
     CHECK_NEAR(ptu_v3_norm(ptu_v3_add(La, Lb)), 0, 1e-12);
     CHECK(ptu_v3_norm(wa.force) > 0);
+}
+
+/* A point short of contact that the approach closes within the step: stiffness for the implicit
+ * step and the pull k depth that makes its force k times the end-of-step depth; one that stays
+ * clear does nothing. Neither reports a force. */
+static void speculative_points(void)
+{
+    pt_manifold mf = one_point(-1e-3);
+    pt_contact_body g = {ptu_v3(0, 0, 0), ptu_v3(0, 0, 0), ptu_v3(0, 0, 0)};
+    pt_contact_body a = {ptu_v3(0.1, 0.05, 0.2), ptu_v3(0, -2, 0), ptu_v3(0, 0, 0)};
+    pt_wrench wa = {0}, wb = {0};
+    pt_vec3 f;
+    pt_contact_gain gain;
+    ptu_contact_forces(&P, &mf, 1e-3, &a, &g, &wa, &wb, &f, &gain);
+    CHECK_NEAR(gain.kn, P.stiffness, 0);
+    CHECK_NEAR(gain.cn + gain.kt + gain.ct, 0, 0);
+    CHECK_NEAR(wa.force.y, P.stiffness * -1e-3, 1e-12);
+    CHECK_NEAR(ptu_v3_norm(f), 0, 0);
+    a.vel = ptu_v3(0, -0.5, 0); /* covers 0.5 mm of the 1 mm gap */
+    memset(&wa, 0, sizeof wa);
+    ptu_contact_forces(&P, &mf, 1e-3, &a, &g, &wa, &wb, &f, &gain);
+    CHECK_NEAR(gain.kn, 0, 0);
+    CHECK_NEAR(ptu_v3_norm(wa.force), 0, 0);
 }
 
 static void params_checked(void)
@@ -99,7 +122,7 @@ static void params_checked(void)
 
 static pt_contact_raw raw_at(double x, double z, double depth)
 {
-    return (pt_contact_raw){ptu_v3(x, 0, z), ptu_v3(0, 1, 0), depth, 0, PT_FEATURE_FACE, 1, ptu_v3(0, 1, 0)};
+    return (pt_contact_raw){ptu_v3(x, 0, z), ptu_v3(0, 1, 0), depth, 0, PT_FEATURE_FACE, depth, 1, ptu_v3(0, 1, 0)};
 }
 
 static void ids_persist(void)
@@ -169,6 +192,6 @@ static void seeds_hold_their_members(void)
     CHECK_NEAR(m1.pt[1].pos.x, 0.012, 1e-15);
 }
 
-CHECK_MAIN("contact_force", CASE(normal_spring_and_damper), CASE(stick_then_slip), CASE(wrenches_balance),
+CHECK_MAIN("contact_force", CASE(normal_spring_and_damper), CASE(stick_then_slip), CASE(wrenches_balance), CASE(speculative_points),
            CASE(params_checked), CASE(ids_persist), CASE(reduction_keeps_the_outline),
            CASE(seeds_hold_their_members))

@@ -33,7 +33,7 @@ static void sphere_anywhere_on_floor(void)
     /* Over a cell's interior, its diagonal, its edges and a vertex shared by six triangles. */
     for (int i = 0; i <= 10; i++)
         for (int j = 0; j <= 10; j++) {
-            pt_convex_pose c = {&s, ptu_v3(0.1 * i / 10.0, r - depth, 0.1 * j / 10.0), ptu_q_identity()};
+            pt_convex_pose c = {&s, ptu_v3(0.1 * i / 10.0, r - depth, 0.1 * j / 10.0), ptu_q_identity(), 0};
             pt_manifold mf;
             collide(&c, &m, &b, &mf);
             if (mf.n != 1) {
@@ -48,9 +48,9 @@ static void sphere_anywhere_on_floor(void)
         }
     CHECK_EQ_INT(bad, 0);
     /* Above the floor: nothing; centre below the floor (behind the one-sided triangles): nothing. */
-    pt_convex_pose up = {&s, ptu_v3(0.03, r + 1e-4, 0.02), ptu_q_identity()};
+    pt_convex_pose up = {&s, ptu_v3(0.03, r + 1e-4, 0.02), ptu_q_identity(), 0};
     CHECK_EQ_INT(ptu_collide_convex_mesh(&up, &m, &b, cand, CAND, raw, RAW, NULL), 0);
-    pt_convex_pose below = {&s, ptu_v3(0.03, -0.01, 0.02), ptu_q_identity()};
+    pt_convex_pose below = {&s, ptu_v3(0.03, -0.01, 0.02), ptu_q_identity(), 0};
     CHECK_EQ_INT(ptu_collide_convex_mesh(&below, &m, &b, cand, CAND, raw, RAW, NULL), 0);
     ptu_bvh_free(&b);
     ptu_trimesh_free(&m);
@@ -93,7 +93,7 @@ static void box_on_floor_four_corners(void)
         CHECK_EQ_INT(fine ? ptu_trimesh_grid(&m, 100, 100, 1.0, 1.0) : ptu_trimesh_grid(&m, 2, 2, 1.0, 1.0), 0);
         CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
         pt_quat yaw = ptu_q_axis_angle(ptu_v3(0, 1, 0), 30 * PT_DEG);
-        pt_convex_pose c = {&s, ptu_v3(0.2123, hy - depth, 0.1929), yaw}; /* no floor vertex under it */
+        pt_convex_pose c = {&s, ptu_v3(0.2123, hy - depth, 0.1929), yaw, 0}; /* no floor vertex under it */
         pt_manifold mf;
         collide(&c, &m, &b, &mf);
         if (fine) CHECK_MSG(mf.n >= 4, "%d points", mf.n);
@@ -120,7 +120,7 @@ static void capsule_lying_on_floor(void)
     CHECK_EQ_INT(ptu_trimesh_grid(&m, 7, 7, 1.0, 1.0), 0);
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
     pt_convex s = {.type = PTT_CONVEX_CAPSULE, .size = {0.02, 0.06}};
-    pt_convex_pose c = {&s, ptu_v3(0.01, 0.02 - 5e-4, 0.02), ptu_q_axis_angle(ptu_v3(0, 0, 1), PT_PI / 2)};
+    pt_convex_pose c = {&s, ptu_v3(0.01, 0.02 - 5e-4, 0.02), ptu_q_axis_angle(ptu_v3(0, 0, 1), PT_PI / 2), 0};
     pt_manifold mf;
     collide(&c, &m, &b, &mf);
     CHECK_EQ_INT(mf.n, 2);
@@ -143,7 +143,7 @@ static void tilted_ellipsoid_on_floor(void)
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
     pt_convex s = {.type = PTT_CONVEX_ELLIPSOID, .size = {0.045, 0.065, 0.055}};
     pt_quat q = ptu_q_normalize(ptu_q_mul(ptu_q_axis_angle(ptu_v3(0, 0, 1), 0.4), ptu_q_axis_angle(ptu_v3(1, 0, 0), 0.3)));
-    pt_convex_pose c = {&s, ptu_v3(0.013, 0, 0.021), q};
+    pt_convex_pose c = {&s, ptu_v3(0.013, 0, 0.021), q, 0};
     double lo[3], hi[3];
     ptu_convex_aabb(&c, lo, hi);
     c.pos.y = -lo[1] - 2e-3; /* the lowest point 2 mm below the floor */
@@ -171,7 +171,7 @@ static void sphere_on_sharp_edge(void)
     pt_convex s = {.type = PTT_CONVEX_SPHERE, .size = {0.02}};
     double depth = 1e-3;
     pt_vec3 dir = ptu_v3_normalize(ptu_v3(1, 1, 0));
-    pt_convex_pose c = {&s, ptu_v3_madd(ptu_v3(a, a, 0.01), dir, 0.02 - depth), ptu_q_identity()};
+    pt_convex_pose c = {&s, ptu_v3_madd(ptu_v3(a, a, 0.01), dir, 0.02 - depth), ptu_q_identity(), 0};
     pt_manifold mf;
     collide(&c, &m, &b, &mf);
     CHECK_EQ_INT(mf.n, 1);
@@ -188,7 +188,7 @@ static void hull_support_and_box(void)
     pt_convex s = {.type = PTT_CONVEX_HULL, .npoint = 6, .point = pts};
     char err[128];
     CHECK_EQ_INT(ptu_convex_check(&s, err, sizeof err), 0);
-    pt_convex_pose c = {&s, ptu_v3(1, 2, 3), ptu_q_axis_angle(ptu_v3(0, 0, 1), PT_PI / 2)};
+    pt_convex_pose c = {&s, ptu_v3(1, 2, 3), ptu_q_axis_angle(ptu_v3(0, 0, 1), PT_PI / 2), 0};
     pt_vec3 p = ptu_convex_support(&c, ptu_v3(1, 0, 0));
     CHECK_NEAR(p.x, 1.05, 1e-12); /* body +y turned onto world +x */
     double lo[3], hi[3];
@@ -211,7 +211,7 @@ static void truncation_reported(void)
     CHECK_EQ_INT(ptu_trimesh_grid(&m, 100, 100, 1.0, 1.0), 0);
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
     pt_convex s = {.type = PTT_CONVEX_SPHERE, .size = {0.1}};
-    pt_convex_pose c = {&s, ptu_v3(0, 0.09, 0), ptu_q_identity()};
+    pt_convex_pose c = {&s, ptu_v3(0, 0.09, 0), ptu_q_identity(), 0};
     int trunc = 0;
     int n = ptu_collide_convex_mesh(&c, &m, &b, cand, 8, raw, RAW, &trunc);
     CHECK(trunc == 1 && n <= 8);
@@ -221,6 +221,32 @@ static void truncation_reported(void)
     ptu_trimesh_free(&m);
 }
 
+/* Grown by a margin, a body short of the floor yields a contact of negative depth: the gap. */
+static void margin_gives_the_gap(void)
+{
+    pt_trimesh m;
+    pt_bvh b;
+    CHECK_EQ_INT(ptu_trimesh_grid(&m, 10, 10, 1.0, 1.0), 0);
+    CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
+    pt_convex s = {.type = PTT_CONVEX_SPHERE, .size = {0.05}};
+    pt_convex_pose c = {&s, ptu_v3(0.031, 0.05 + 1e-3, 0.047), ptu_q_identity(), 2e-3};
+    pt_manifold mf;
+    collide(&c, &m, &b, &mf);
+    CHECK_EQ_INT(mf.n, 1);
+    CHECK_NEAR(mf.pt[0].depth, -1e-3, 1e-12);
+    CHECK_NEAR(mf.pt[0].pos.y, 0.5e-3, 1e-12);
+    pt_convex bx = {.type = PTT_CONVEX_BOX, .size = {0.03, 0.02, 0.04}};
+    pt_convex_pose cb = {&bx, ptu_v3(0.031, 0.02 + 1e-3, 0.047), ptu_q_identity(), 2e-3};
+    collide(&cb, &m, &b, &mf);
+    CHECK_EQ_INT(mf.n, 4);
+    for (int i = 0; i < mf.n; i++) CHECK_NEAR(mf.pt[i].depth, -1e-3, 1e-12);
+    /* Beyond the margin: nothing. */
+    c.margin = 0.5e-3;
+    CHECK_EQ_INT(ptu_collide_convex_mesh(&c, &m, &b, cand, CAND, raw, RAW, NULL), 0);
+    ptu_bvh_free(&b);
+    ptu_trimesh_free(&m);
+}
+
 CHECK_MAIN("contact_narrow", CASE(sphere_anywhere_on_floor), CASE(box_on_floor_four_corners), CASE(capsule_lying_on_floor),
            CASE(tilted_ellipsoid_on_floor), CASE(sphere_on_sharp_edge), CASE(hull_support_and_box),
-           CASE(truncation_reported))
+           CASE(truncation_reported), CASE(margin_gives_the_gap))
