@@ -1,0 +1,38 @@
+/* Soft tissue against a rigid body, by projection (thesis 4.5; Lapeer et al.'s TLED with a
+ * projection-based contact): tissue nodes that end a step inside the body are moved back onto
+ * its surface, with Coulomb friction at the position level, and the force that correction
+ * implies on each node (m dx / dt^2) is returned to the body as a reaction. Works for convex
+ * shapes (libccd MPR from the body's centre) and for closed triangle meshes such as the fetal
+ * head's own (closest point on the mesh, inside by the angle-weighted pseudonormal). */
+#ifndef PARTUS_CONTACT_TISSUE_H
+#define PARTUS_CONTACT_TISSUE_H
+
+#include "contact_force.h"
+
+typedef struct {
+    double friction; /* Coulomb coefficient between tissue and body, dimensionless */
+} pt_tissue_contact_params;
+
+/* The body as tissue sees it: a convex shape, or (convex NULL) a closed mesh with its tree, placed
+ * by the pose of its frame; motion gives the surface velocity and the point torques are about. */
+typedef struct {
+    const pt_convex *convex;
+    const pt_trimesh *mesh;
+    const pt_bvh *bvh;
+    pt_vec3 pos;
+    pt_quat quat;
+    pt_contact_body motion;
+} pt_tissue_body;
+
+/* Projects the nodes of x (nnode x 3, world, m; updated in place) that lie inside body b onto its
+ * surface. x_prev (nnode x 3) holds the positions one step earlier, for friction: a node's
+ * tangential slip over the body's surface during the step is removed while it is within
+ * friction x the normal correction (stick), else cut by that much (slip). mass: nodal masses
+ * (kg); fixed: optional flags of prescribed nodes, left alone; dt in s. Adds the tissue's force
+ * on the body (the reaction to the corrections) into *on_body and returns the number of nodes
+ * projected. Allocates nothing. */
+int ptu_tissue_project(const pt_tissue_contact_params *p, const pt_tissue_body *b, int nnode, double *x,
+                       const double *x_prev, const double *mass, const unsigned char *fixed, double dt,
+                       pt_wrench *on_body);
+
+#endif

@@ -1,0 +1,120 @@
+/* Tissue node projection: nodes inside a sphere end on its surface, friction keeps or shortens
+ * their slip as Coulomb's law says, the reaction on the body is minus the sum of m dx / dt^2,
+ * and a closed mesh (the head's own shape) projects like the convex shape it tessellates. */
+#include <string.h>
+
+#include "check.h"
+#include "contact_tissue.h"
+
+enum { NX = 21, NN = NX * NX * 3 };
+static double x[3 * NN], x0[3 * NN], xp[3 * NN], mass[NN];
+static unsigned char fixed[NN];
+
+/* A 3-layer sheet of nodes, 2 mm apart, its top at y = 0. */
+static void sheet(void)
+{
+    int k = 0;
+    for (int l = 0; l < 3; l++)
+        for (int i = 0; i < NX; i++)
+            for (int j = 0; j < NX; j++, k++) {
+                x[3 * k] = 0.002 * (i - NX / 2);
+                x[3 * k + 1] = -0.002 * l;
+                x[3 * k + 2] = 0.002 * (j - NX / 2);
+                mass[k] = 1e-4 * (1 + k % 3);
+                fixed[k] = l == 2;
+            }
+    memcpy(x0, x, sizeof x);
+    memcpy(xp, x, sizeof x);
+}
+
+static void sphere_pushes_nodes_to_its_surface(void)
+{
+    sheet();
+    double r = 0.02, dt = 1e-3;
+    pt_convex s = {.type = PTT_CONVEX_SPHERE, .size = {r}};
+    pt_vec3 c = {0.0007, r - 0.003, -0.0004}; /* 3 mm into the sheet */
+    pt_tissue_body b = {&s, NULL, NULL, c, ptu_q_identity(), {c, {0, 0, 0}, {0, 0, 0}}};
+    pt_tissue_contact_params p = {0};
+    pt_wrench w = {{0, 0, 0}, {0, 0, 0}};
+    int n = ptu_tissue_project(&p, &b, NN, x, xp, mass, fixed, dt, &w);
+    int inside = 0;
+    pt_vec3 fsum = {0, 0, 0};
+    for (int k = 0; k < NN; k++) {
+        pt_vec3 a = ptu_v3_load(x0 + 3 * k), e = ptu_v3_load(x + 3 * k);
+        int was_in = ptu_v3_norm(ptu_v3_sub(a, c)) < r && !fixed[k];
+        inside += was_in;
+        if (was_in) CHECK_NEAR(ptu_v3_norm(ptu_v3_sub(e, c)), r, 1e-9);
+        else CHECK_NEAR(ptu_v3_norm(ptu_v3_sub(e, a)), 0, 0);
+        fsum = ptu_v3_madd(fsum, ptu_v3_sub(e, a), -mass[k] / (dt * dt));
+    }
+    CHECK_EQ_INT(n, inside);
+    CHECK(n > 10);
+    CHECK_NEAR(ptu_v3_norm(ptu_v3_sub(w.force, fsum)), 0, 1e-9);
+    CHECK(w.force.y > 0); /* the sheet pushes the sphere up */
+    /* Radial corrections pass through the centre: no torque about it. */
+    CHECK_NEAR(ptu_v3_norm(w.torque), 0, 1e-9 * ptu_v3_norm(w.force));
+}
+
+/* One node 1 mm inside a resting box's bottom face that slid 0.2 mm along it during the step. */
+static void friction_sticks_and_slips(void)
+{
+    const double mus[2] = {0.5, 0.1};
+    for (int t = 0; t < 2; t++) {
+        pt_convex s = {.type = PTT_CONVEX_BOX, .size = {0.05, 0.05, 0.05}};
+        pt_vec3 c = {0, 0.05 - 0.001, 0};
+        pt_tissue_body b = {&s, NULL, NULL, c, ptu_q_identity(), {c, {0, 0, 0}, {0, 0, 0}}};
+        double xn[3] = {0.01, 0, 0.02}, xo[3] = {0.01 - 0.0002, 0, 0.02}, m1 = 1e-3;
+        pt_tissue_contact_params p = {mus[t]};
+        pt_wrench w = {{0, 0, 0}, {0, 0, 0}};
+        CHECK_EQ_INT(ptu_tissue_project(&p, &b, 1, xn, xo, &m1, NULL, 1e-3, &w), 1);
+        CHECK_NEAR(xn[1], -0.001, 1e-12);
+        /* stick: back to where it was along the face; slip: 0.2 mm less mu x 1 mm */
+        CHECK_NEAR(xn[0], t == 0 ? 0.0098 : 0.01 - 0.0001, 1e-12);
+        CHECK_NEAR(xn[2], 0.02, 1e-15);
+        CHECK_NEAR(w.force.y, 1e-3 * 0.001 / 1e-6, 1e-9);
+    }
+    /* A surface moving with the node is no slip at all: nothing to undo. */
+    pt_convex s = {.type = PTT_CONVEX_BOX, .size = {0.05, 0.05, 0.05}};
+    pt_vec3 c = {0, 0.05 - 0.001, 0};
+    pt_tissue_body b = {&s, NULL, NULL, c, ptu_q_identity(), {c, {0.2, 0, 0}, {0, 0, 0}}};
+    double xn[3] = {0.01, 0, 0.02}, xo[3] = {0.01 - 0.0002, 0, 0.02}, m1 = 1e-3;
+    pt_tissue_contact_params p = {0.5};
+    pt_wrench w = {{0, 0, 0}, {0, 0, 0}};
+    ptu_tissue_project(&p, &b, 1, xn, xo, &m1, NULL, 1e-3, &w);
+    CHECK_NEAR(xn[0], 0.01, 1e-12);
+}
+
+/* The head's own mesh against the ellipsoid it tessellates: the same nodes are projected, to
+ * places that agree within the tessellation's sag. */
+static void mesh_body_matches_convex(void)
+{
+    double a = 0.047, bb = 0.05, cc = 0.0575;
+    pt_trimesh m;
+    pt_bvh t;
+    CHECK_EQ_INT(ptu_trimesh_ellipsoid(&m, a, bb, cc, 96, 48), 0);
+    CHECK_EQ_INT(ptu_bvh_build(&t, &m, NULL, 0), 0);
+    pt_convex e = {.type = PTT_CONVEX_ELLIPSOID, .size = {a, bb, cc}};
+    pt_quat q = ptu_q_axis_angle(ptu_v3_normalize(ptu_v3(1, 0, 1)), 0.3);
+    pt_vec3 c = ptu_v3(0.001, bb - 0.004, 0.002);
+    pt_tissue_contact_params p = {0};
+    sheet();
+    double xm[3 * NN];
+    memcpy(xm, x, sizeof x);
+    pt_tissue_body bc = {&e, NULL, NULL, c, q, {c, {0, 0, 0}, {0, 0, 0}}};
+    pt_tissue_body bm = {NULL, &m, &t, c, q, {c, {0, 0, 0}, {0, 0, 0}}};
+    pt_wrench wc = {{0, 0, 0}, {0, 0, 0}}, wm = {{0, 0, 0}, {0, 0, 0}};
+    int nc = ptu_tissue_project(&p, &bc, NN, x, xp, mass, fixed, 1e-3, &wc);
+    int nm = ptu_tissue_project(&p, &bm, NN, xm, xp, mass, fixed, 1e-3, &wm);
+    double sag = fmax(a, cc) * (1 - cos(PT_PI / 48));
+    CHECK(nc > 10);
+    CHECK_MSG(abs(nc - nm) <= nc / 10, "convex %d, mesh %d nodes", nc, nm);
+    double worst = 0;
+    for (int k = 0; k < NN; k++) worst = fmax(worst, ptu_v3_norm(ptu_v3_sub(ptu_v3_load(x + 3 * k), ptu_v3_load(xm + 3 * k))));
+    CHECK_MSG(worst < 4 * sag, "largest difference %g m, sag %g m", worst, sag);
+    CHECK_REL(wm.force.y, wc.force.y, 0.1);
+    ptu_bvh_free(&t);
+    ptu_trimesh_free(&m);
+}
+
+CHECK_MAIN("contact_tissue", CASE(sphere_pushes_nodes_to_its_surface), CASE(friction_sticks_and_slips),
+           CASE(mesh_body_matches_convex))
