@@ -5,6 +5,7 @@
 #include "partus/model.h"
 #include "spec_read.h"
 #include "labour_fields.h"
+#include "contact_spec.h"
 
 #define PT_SPEC_MAX_BODY 16
 #define PT_SPEC_MAX_LOAD 32
@@ -67,6 +68,7 @@ struct pt_spec {
     spec_load load[PT_SPEC_MAX_LOAD];
     int has_labour;
     spec_labour labour;
+    spec_contact contact;   /* contact.enabled = 0 when the scenario has no contact section */
     char data_dir[512];
 };
 

@@ -2,6 +2,7 @@
 #include "arena.h"
 #include "bushing.h"
 #include "labour.h"
+#include "contact_step.h"
 #include "rigid_system.h"
 #include "state_fields.h"
 #include "partus/step.h"
@@ -95,6 +96,7 @@ void pt_step(const pt_model *m, pt_data *d)
     applied_forces(&s);
     labour_apply(&s);
     for (int b = 0; b < m->nbushing; b++) bushing_apply(&s, b);
+    if (m->contact) contact_apply(&s);
     int ok = rigid_system_solve(&s) == 0 && state_is_finite(m, d);
 
     if (!ok) {

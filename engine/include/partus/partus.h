@@ -16,6 +16,7 @@
 #include "partus/state.h"
 #include "partus/metrics.h"
 #include "partus/labour.h"
+#include "partus/contact.h"
 
 /* Library version, "major.minor.patch". */
 const char *pt_version(void);
