@@ -1,0 +1,121 @@
+/* partus.v1 binary frames: fixed little-endian header, pose / tissue / metric blocks,
+ * one zlib pass per frame, chunks of at most PTP_MAX_MESSAGE bytes. Pure functions, no I/O.
+ * protocol/SPEC.md is the normative description; protocol/vectors/ holds golden frames. */
+#ifndef PARTUS_PROTO_FRAME_H
+#define PARTUS_PROTO_FRAME_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define PTP_VERSION 1
+#define PTP_HEADER_SIZE 48
+#define PTP_MAX_MESSAGE 65536                               /* bytes per binary message */
+#define PTP_CHUNK_PAYLOAD (PTP_MAX_MESSAGE - PTP_HEADER_SIZE)
+#define PTP_MAX_FRAME (64u << 20)                           /* raw payload bound, bytes */
+#define PTP_TISSUE_QUANTUM 1e-5                             /* m per int16 unit */
+#define PTP_POSE_FLOATS 7                                   /* px py pz qx qy qz qw */
+
+enum ptp_msg_type { PTP_MSG_STATE = 1 };
+enum ptp_flag { PTP_F_KEYFRAME = 1, PTP_F_ZLIB = 2 };
+enum ptp_block_type { PTP_BLOCK_POSES = 1, PTP_BLOCK_TISSUE_KEY = 2, PTP_BLOCK_TISSUE_DELTA = 3,
+                      PTP_BLOCK_METRICS = 4 };
+
+/* Decoder errors (negative). */
+enum ptp_decode_err { PTP_EHEADER = -1, PTP_EVERSION = -2, PTP_ECHUNK = -3, PTP_EINFLATE = -4,
+                      PTP_EBLOCK = -5, PTP_ENOMEM = -6, PTP_ERANGE = -7 };
+const char *ptp_decode_strerror(int err);
+
+typedef struct {
+    uint8_t type, flags;
+    uint16_t version;
+    uint32_t session;
+    double sim_time;       /* s */
+    uint64_t seq;          /* frame number within the session, from 1 */
+    uint64_t base_seq;     /* keyframe this frame's tissue deltas refer to (= seq on keyframes) */
+    uint32_t raw_len;      /* payload bytes after inflating (whole frame) */
+    uint32_t total_len;    /* payload bytes as stored (whole frame, compressed if PTP_F_ZLIB) */
+    uint32_t chunk_offset; /* where this message's bytes start within the stored payload */
+    uint32_t chunk_len;    /* payload bytes carried by this message */
+} ptp_header;
+
+void ptp_header_write(const ptp_header *h, uint8_t out[PTP_HEADER_SIZE]);
+/* Reads and validates a header from a message of len bytes; 0 or a negative ptp_decode_err. */
+int ptp_header_read(const uint8_t *msg, size_t len, ptp_header *out);
+
+/* A growable byte buffer; zero-initialise, free with ptp_buf_free. */
+typedef struct { uint8_t *data; size_t len, cap; } ptp_buf;
+int ptp_buf_reserve(ptp_buf *b, size_t extra); /* 0 or PTP_ENOMEM */
+void ptp_buf_free(ptp_buf *b);
+
+/* Payload blocks, appended to a payload buffer (each padded to 4 bytes). */
+int ptp_put_poses(ptp_buf *payload, uint32_t nbody, const float *pose); /* nbody x 7 */
+int ptp_put_tissue(ptp_buf *payload, int is_delta, uint32_t tissue, uint32_t nnode, float quantum,
+                   const int16_t *values); /* nnode x 3 */
+int ptp_put_metrics(ptp_buf *payload, uint32_t n, const float *values);
+
+/* Displacements (m, nnode x 3) to int16 units of quantum, rounding; returns how many values
+ * were clamped to the int16 range. */
+size_t ptp_quantize(const double *disp, size_t n3, double quantum, int16_t *out);
+/* out = cur - key per value; returns 0, or PTP_ERANGE when a difference leaves the int16 range
+ * (the sender then sends a keyframe instead). */
+int ptp_delta(const int16_t *cur, const int16_t *key, size_t n3, int16_t *out);
+
+/* A frame split into messages: message i is data[off[i] .. off[i]+len[i]), and `pre` writable
+ * bytes precede each message (libwebsockets' LWS_PRE). */
+typedef struct {
+    uint8_t *data;
+    size_t nmsg;
+    size_t *off, *len;
+    size_t pre;
+    size_t bytes; /* sum of len */
+} ptp_packed;
+
+typedef struct {
+    uint8_t type, flags; /* PTP_F_ZLIB is set by ptp_pack when it compresses */
+    uint32_t session;
+    double sim_time;
+    uint64_t seq, base_seq;
+} ptp_frame_meta;
+
+/* Compresses payload once (zlib level `level`, or stores it when level < 0) and splits it into
+ * messages of at most PTP_MAX_MESSAGE bytes. 0 or PTP_ENOMEM / PTP_ERANGE. */
+int ptp_pack(const ptp_frame_meta *meta, const uint8_t *payload, size_t len, int level, size_t pre,
+             ptp_packed *out);
+void ptp_packed_free(ptp_packed *p);
+
+/* Reassembles the messages of one frame (in order) and inflates the payload. */
+typedef struct {
+    ptp_header head;  /* of the frame being assembled / just completed */
+    ptp_buf stored;   /* stored payload bytes received so far */
+    ptp_buf raw;      /* payload after inflating, valid when ptp_assemble returned 1 */
+    int active;
+} ptp_assembler;
+/* 1: frame complete (head and raw valid); 0: more messages needed; <0: error (state reset). */
+int ptp_assemble(ptp_assembler *a, const uint8_t *msg, size_t len);
+void ptp_assembler_free(ptp_assembler *a);
+
+/* A parsed payload: views into the raw buffer (little-endian, 4-byte aligned). */
+#define PTP_MAX_TISSUES 16
+typedef struct {
+    uint32_t id, nnode;
+    float quantum;
+    int is_delta;
+    const uint8_t *values; /* nnode x 3 int16 LE */
+} ptp_tissue_view;
+
+typedef struct {
+    uint32_t nbody;
+    const uint8_t *poses;   /* nbody x 7 f32 LE, NULL when absent */
+    uint32_t ntissue;
+    ptp_tissue_view tissue[PTP_MAX_TISSUES];
+    uint32_t nmetric;
+    const uint8_t *metrics; /* nmetric f32 LE, NULL when absent */
+} ptp_frame_view;
+
+/* Walks the blocks of a raw payload; unknown block types are skipped (forward compatibility).
+ * 0 or PTP_EBLOCK. */
+int ptp_parse_payload(const uint8_t *raw, size_t len, ptp_frame_view *out);
+float ptp_f32_at(const uint8_t *p, size_t i);
+int16_t ptp_i16_at(const uint8_t *p, size_t i);
+
+#endif
