@@ -1,0 +1,31 @@
+#include "frame_out.h"
+
+#include <stdlib.h>
+
+pd_frame *pd_frame_new(ptp_packed *pk, uint64_t seq, double sim_time)
+{
+    pd_frame *f = malloc(sizeof *f);
+    if (!f) {
+        ptp_packed_free(pk);
+        return NULL;
+    }
+    f->refs = 1;
+    f->pk = *pk;
+    f->seq = seq;
+    f->sim_time = sim_time;
+    return f;
+}
+
+pd_frame *pd_frame_ref(pd_frame *f)
+{
+    if (f) f->refs++;
+    return f;
+}
+
+void pd_frame_unref(pd_frame *f)
+{
+    if (f && --f->refs == 0) {
+        ptp_packed_free(&f->pk);
+        free(f);
+    }
+}

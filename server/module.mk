@@ -1,0 +1,21 @@
+# partusd: the real-time simulation daemon (server/*.c), linked with libpartus and
+# libpartus-proto. server/bridge/ and server/cli/ build their own programs.
+PARTUSD_SRC := $(sort $(wildcard server/*.c))
+PARTUSD := $(BUILD)/partusd
+LDLIBS_PARTUSD := -lwebsockets -lpthread
+
+$(PARTUSD_SRC:%.c=$(BUILD)/%.o): CFLAGS += $(PROTO_CFLAGS)
+$(PARTUSD_SRC:%.c=$(ASAN)/%.o): CFLAGS_BASE += $(PROTO_CFLAGS)
+
+$(PARTUSD): $(PARTUSD_SRC:%.c=$(BUILD)/%.o) $(LIBPROTO) $(LIBPARTUS)
+	$(CC) $(CFLAGS) $^ -o $@ $(LDLIBS_PARTUSD) $(LDLIBS_ENGINE)
+
+# The sanitizer build the integration tests can run (PARTUSD=build/asan/partusd).
+$(ASAN)/partusd: $(PARTUSD_SRC:%.c=$(ASAN)/%.o) $(LIBPROTO_ASAN) $(LIBPARTUS_ASAN)
+	$(CC) $(CFLAGS_BASE) -O1 $(SANFLAGS) $^ -o $@ $(LDLIBS_PARTUSD) $(LDLIBS_ENGINE)
+
+.PHONY: partusd
+partusd: $(PARTUSD)
+
+BINARIES += $(PARTUSD)
+TEST_PROGRAMS += $(ASAN)/partusd

@@ -1,0 +1,54 @@
+/* The scene description a viewer needs before frames make sense: bodies in pose-block order,
+ * their shapes, the metric names of the metrics block, the tissue quantum. */
+#include "session.h"
+
+#include <jansson.h>
+
+const char *const pd_metric_names[PD_NMETRIC] = {
+    "neck_flexion_rad", "neck_axial_rad", "neck_lateral_rad",
+    "neck_torque_bend_nm", "neck_torque_twist_nm", "neck_torque_lateral_nm",
+    "neck_force_x_n", "neck_force_y_n", "neck_force_z_n",
+    "neck_stretch_m", "kinetic_energy_j", "sim_time_s",
+};
+
+void pd_metric_values(const pt_metrics_t *mt, float out[PD_NMETRIC])
+{
+    const double v[PD_NMETRIC] = {mt->neck_flexion, mt->neck_axial, mt->neck_lateral,
+                                  mt->neck_torque[0], mt->neck_torque[1], mt->neck_torque[2],
+                                  mt->neck_force[0], mt->neck_force[1], mt->neck_force[2],
+                                  mt->neck_stretch, mt->kinetic_energy, mt->time};
+    for (int i = 0; i < PD_NMETRIC; i++) out[i] = (float)v[i];
+}
+
+static const char *shape_name(int shape)
+{
+    switch (shape) {
+    case PT_SHAPE_SPHERE: return "sphere";
+    case PT_SHAPE_ELLIPSOID: return "ellipsoid";
+    case PT_SHAPE_BOX: return "box";
+    case PT_SHAPE_CAPSULE: return "capsule";
+    case PT_SHAPE_CYLINDER: return "cylinder";
+    default: return "none";
+    }
+}
+
+char *pd_scene_json(const pd_session *s, const pt_model *m, double frame_rate_hz)
+{
+    json_t *bodies = json_array();
+    for (int i = 0; i < m->nbody; i++) {
+        const double *sz = m->body_size + 3 * i;
+        json_array_append_new(bodies, json_pack("{s:s,s:s,s:[f,f,f],s:b,s:f,s:n}", "name", m->body_name[i],
+                                                "shape", shape_name(m->body_shape[i]), "size_m", sz[0], sz[1],
+                                                sz[2], "fixed", m->body_fixed[i], "mass_kg", m->body_mass[i],
+                                                "mesh_url"));
+    }
+    json_t *metrics = json_array();
+    for (int i = 0; i < PD_NMETRIC; i++) json_array_append_new(metrics, json_string(pd_metric_names[i]));
+    json_t *o = json_pack("{s:I,s:s,s:s,s:f,s:f,s:o,s:o,s:[],s:f}", "session", (json_int_t)s->id,
+                          "name", m->name, "scenario", s->scenario, "dt_s", m->dt, "frame_rate_hz",
+                          frame_rate_hz, "bodies", bodies, "metrics", metrics, "tissues", "quantum_m",
+                          PTP_TISSUE_QUANTUM);
+    char *text = json_dumps(o, JSON_COMPACT);
+    json_decref(o);
+    return text;
+}

@@ -1,0 +1,142 @@
+#!/usr/bin/python3
+"""partusd control ops against a real daemon: HTTP endpoints, sessions, pause/step/reset,
+set_param, snapshot/restore, apply_force, and frames that agree with get_state."""
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from server_harness import Client, Daemon, run_cases, still_answers  # noqa: E402
+
+
+async def http_endpoints():
+    with Daemon() as d:
+        status, body = d.http("/healthz")
+        assert status == 200 and body.strip() == "ok"
+        status, body = d.http("/api/sessions")
+        import json
+        sessions = json.loads(body)["sessions"]
+        assert len(sessions) == 1 and sessions[0]["scenario"] == "neck-bench.json", sessions
+        _, text = d.http("/metrics")
+        for name in ("partus_rtf{", "partus_step_seconds{", "partus_viewers ", "partus_bytes_sent_total ",
+                     "partus_frames_dropped_total ", 'partus_commands_total{result="ok"}'):
+            assert name in text, f"/metrics lacks {name}"
+        status, body = d.http("/")
+        assert status == 200 and "partus" in body
+
+
+async def pause_step_reset():
+    with Daemon() as d:
+        c = await Client.connect(d.url(role="instructor"))
+        await c.ok("pause")
+        s0 = await c.ok("get_state")
+        r = await c.ok("step", {"n": 250})
+        dt = c_dt = 0.001
+        assert r["steps"] == 250 and math.isclose(r["time_s"], s0["time_s"] + 250 * c_dt, abs_tol=1e-9), r
+        # paused: time stands still
+        s1 = await c.ok("get_state")
+        assert s1["time_s"] == r["time_s"] and not s1["running"]
+        # step while running is refused and changes nothing
+        await c.ok("resume")
+        bad = await c.call("step", {"n": 1})
+        assert not bad["ok"] and bad["error"]["code"] == "conflict", bad
+        await c.ok("pause")
+        again = await c.call("pause")
+        assert again["error"]["code"] == "conflict"
+        # reset gives the initial state: same hash as a fresh session of the same scenario
+        r = await c.ok("reset")
+        assert r["time_s"] == 0
+        fresh = await c.ok("load_scenario", {"scenario": "neck-bench.json"})
+        f = await c.ok("get_state", {"session": fresh["session"]})
+        assert f["time_s"] == 0 and f["state_hash"] == r["state_hash"], (f["state_hash"], r["state_hash"])
+        listed = await c.ok("list_sessions")
+        assert [s["session"] for s in listed["sessions"]] == [1, fresh["session"]]
+        del dt
+        await c.close()
+        await still_answers(d)
+
+
+async def params_and_ranges():
+    with Daemon() as d:
+        c = await Client.connect(d.url(role="script"))
+        await c.ok("pause")
+        params = (await c.ok("get_params"))["params"]
+        p = next(x for x in params if x["path"] == "neck.k_flexion_nm_per_deg")
+        before = await c.ok("get_state")
+        for value in (p["max"] * 2, -1, "stiff"):
+            r = await c.call("set_param", {"path": p["path"], "value": value})
+            assert not r["ok"] and r["error"]["code"] in ("out_of_range", "bad_args"), r
+        r = await c.call("set_param", {"path": "neck.no_such", "value": 1})
+        assert r["error"]["code"] == "not_found"
+        after = await c.ok("get_state")
+        assert after["state_hash"] == before["state_hash"], "a refused set_param changed the state"
+        await c.ok("set_param", {"path": p["path"], "value": p["value"] * 2})
+        params = (await c.ok("get_params"))["params"]
+        assert next(x for x in params if x["path"] == p["path"])["value"] == p["value"] * 2
+        r = await c.call("set_param", {"path": "time_scale", "value": 0})
+        assert r["error"]["code"] == "out_of_range"
+        await c.ok("set_param", {"path": "time_scale", "value": 4})
+        assert (await c.ok("get_state"))["time_scale"] == 4
+        await c.close()
+        await still_answers(d)
+
+
+async def snapshot_force_restore():
+    with Daemon() as d:
+        c = await Client.connect(d.url(role="instructor"))
+        await c.ok("pause")
+        snap = await c.ok("snapshot")
+        await c.ok("step", {"n": 200})
+        free = await c.ok("get_state")
+        r = await c.ok("restore", {"snapshot": snap["snapshot"]})
+        assert r["state_hash"] == snap["state_hash"] and r["time_s"] == snap["time_s"]
+        await c.ok("step", {"n": 200})
+        again = await c.ok("get_state")
+        assert again["state_hash"] == free["state_hash"], "restore then step differs from stepping"
+        await c.ok("restore", {"snapshot": snap["snapshot"]})
+        head = next(b for b in free["bodies"] if b["name"] == "head")
+        await c.ok("apply_force", {"body": "head", "point": head["pos_m"], "force": [5.0, 0, 0], "duration": 0.1})
+        await c.ok("step", {"n": 200})
+        pushed = await c.ok("get_state")
+        hx_free = head["pos_m"][0]
+        hx_pushed = next(b for b in pushed["bodies"] if b["name"] == "head")["pos_m"][0]
+        assert hx_pushed > hx_free + 1e-5, (hx_free, hx_pushed)
+        for bad in ({"body": "nose", "point": [0, 0, 0], "force": [1, 0, 0], "duration": 1},
+                    {"body": "head", "point": [0, 0, 0], "force": [1e9, 0, 0], "duration": 1},
+                    {"body": "head", "point": [0, 0], "force": [1, 0, 0], "duration": 1},
+                    {"body": "head", "point": [0, 0, 0], "force": [1, 0, 0], "duration": -1}):
+            r = await c.call("apply_force", bad)
+            assert not r["ok"], bad
+        r = await c.call("restore", {"snapshot": 7})
+        assert r["error"]["code"] == "not_found"
+        await c.close()
+        await still_answers(d)
+
+
+async def frames_match_state():
+    with Daemon() as d:
+        c = await Client.connect(d.url(role="instructor"))
+        sub = await c.ok("subscribe", {"rate_hz": 30})
+        assert sub["session"] == 1
+        await c.wait_frames(3)
+        scene = c.scene()
+        assert [b["name"] for b in scene["bodies"]] == ["trunk", "head"]
+        await c.ok("pause")
+        await c.ok("step", {"n": 5})
+        state = await c.ok("get_state")
+        await c.wait_for(lambda: c.frames and abs(c.frames[-1]["time"] - state["time_s"]) < 1e-12, 5,
+                         "a frame of the paused state")
+        f = c.frames[-1]
+        assert len(f["poses"]) == len(scene["bodies"]) and f["tissue"] == []
+        for pose, body in zip(f["poses"], state["bodies"]):
+            for a, b in zip(pose, body["pos_m"] + body["quat_xyzw"]):
+                assert abs(a - b) <= 1e-6 * max(1, abs(b)), (pose, body)
+            assert abs(sum(q * q for q in pose[3:]) - 1) < 1e-5
+        assert len(f["metrics"]) == len(scene["metrics"])
+        assert abs(f["metrics"][scene["metrics"].index("sim_time_s")] - state["time_s"]) < 1e-6
+        assert f["flags"] & 1 and f["base_seq"] == f["seq"], "a scene without tissue sends keyframes"
+        await c.close()
+
+
+run_cases("server_control", [http_endpoints, pause_step_reset, params_and_ranges, snapshot_force_restore,
+                             frames_match_state])
