@@ -25,6 +25,7 @@ void pd_config_defaults(pd_config *c)
     c->max_sessions = 8;
     c->slow_viewer_frames = 150;
     c->max_queued_messages = 512;
+    c->socket_send_buffer = 262144;
     c->anonymous_role = PTP_ROLE_VIEWER;
 }
 
@@ -101,7 +102,7 @@ int pd_config_load(pd_config *c, const char *path, char *err, size_t errsz)
     static const char *const known[] = {"port", "bind", "web_root", "scenario_dir", "state_dir", "record_dir",
         "record_all", "checkpoint_s", "frame_rate_hz", "zlib_level", "limits", "anonymous_role", "tokens", NULL};
     static const char *const known_limits[] = {"max_message_bytes", "commands_per_s", "commands_burst",
-        "max_connections", "max_sessions", "slow_viewer_frames", "max_queued_messages", NULL};
+        "max_connections", "max_sessions", "slow_viewer_frames", "max_queued_messages", "socket_send_buffer", NULL};
     json_t *limits = json_object_get(o, "limits");
     int rc = -1;
     if (ptp_args_only(o, known, err, errsz) != PTP_OK) goto done;
@@ -126,6 +127,7 @@ int pd_config_load(pd_config *c, const char *path, char *err, size_t errsz)
         integer(limits, "max_sessions", 1, 1024, &c->max_sessions, err, errsz) ||
         integer(limits, "slow_viewer_frames", 1, 1000000, &c->slow_viewer_frames, err, errsz) ||
         integer(limits, "max_queued_messages", 1, 1000000, &c->max_queued_messages, err, errsz) ||
+        integer(limits, "socket_send_buffer", 4096, 64 << 20, &c->socket_send_buffer, err, errsz) ||
         tokens(c, json_object_get(o, "tokens"), err, errsz))
         goto done;
     json_t *rec = json_object_get(o, "record_all");

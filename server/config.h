@@ -28,6 +28,7 @@ typedef struct {
     int max_sessions;
     int slow_viewer_frames;   /* consecutive skipped frames before a viewer is dropped */
     int max_queued_messages;  /* text messages waiting for one client before it is dropped */
+    int socket_send_buffer;   /* SO_SNDBUF of each WebSocket, bytes: bounds what a stalled client holds */
     int anonymous_role;       /* role of a connection without a token; 0 = token required */
     pd_token *tokens;
     int ntokens;

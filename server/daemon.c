@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 pd_daemon pd;
 
@@ -56,5 +57,11 @@ void pd_remove_session(pd_session *s)
     pd.nsessions = k;
     pd_record_close(s->rec);
     s->rec = NULL;
+    /* a closed session must not come back on --resume */
+    if (pd.cfg.state_dir[0]) {
+        char path[1100];
+        snprintf(path, sizeof path, "%s/session-%u.ckpt", pd.cfg.state_dir, s->id);
+        unlink(path);
+    }
     pd_session_free(s);
 }

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/socket.h>
 
 pd_conn *pd_conn_find(uint64_t id)
 {
@@ -313,6 +314,8 @@ int pd_ws_callback(struct lws *wsi, enum lws_callback_reasons reason, void *user
         c->bucket_t = pd_now();
         c->fields = PD_FIELD_ALL;
         c->established = 1;
+        int sndbuf = pd.cfg.socket_send_buffer;
+        setsockopt(lws_get_socket_fd(wsi), SOL_SOCKET, SO_SNDBUF, &sndbuf, sizeof sndbuf);
         c->next = pd.conns;
         if (pd.conns) pd.conns->prev = c;
         pd.conns = c;
