@@ -19,3 +19,10 @@ partusd: $(PARTUSD)
 
 BINARIES += $(PARTUSD)
 TEST_PROGRAMS += $(ASAN)/partusd
+
+# The C integration client (tests/integration/server_lws_client.c), run by server_lws_test.sh.
+SERVER_CLIENT := $(BUILD)/tests/integration/server_lws_client
+$(BUILD)/tests/integration/server_lws_client.o: CFLAGS += $(PROTO_CFLAGS)
+$(SERVER_CLIENT): $(BUILD)/tests/integration/server_lws_client.o $(LIBPROTO)
+	$(CC) $(CFLAGS) $^ -o $@ -lwebsockets $(LDLIBS_PROTO) -lm
+TEST_PROGRAMS += $(SERVER_CLIENT)
