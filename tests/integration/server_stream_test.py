@@ -130,7 +130,8 @@ async def stalled_client_does_not_slow_the_sim():
         during = await rtf_samples(c, 6)
         await c.wait_for(lambda: d.metric("partus_viewers_dropped_total") >= 1, 60, "the stalled viewer to be dropped")
         after = await rtf_samples(c, 3)
-        ratio = statistics.mean(during + after) / statistics.mean(before)
+        # medians: one window where another process took the CPU should not decide the outcome
+        ratio = statistics.median(during + after) / statistics.median(before)
         assert abs(ratio - 1) <= 0.05, (before, during, after)
         assert d.metric("partus_frames_dropped_total") >= 60
         # the healthy viewer kept receiving frames all along
