@@ -36,11 +36,11 @@ char *pd_scene_json(const pd_session *s, const pt_model *m, double frame_rate_hz
 {
     json_t *bodies = json_array();
     for (int i = 0; i < m->nbody; i++) {
-        const double *sz = m->body_size + 3 * i;
-        json_array_append_new(bodies, json_pack("{s:s,s:s,s:[f,f,f],s:b,s:f,s:n}", "name", m->body_name[i],
-                                                "shape", shape_name(m->body_shape[i]), "size_m", sz[0], sz[1],
-                                                sz[2], "fixed", m->body_fixed[i], "mass_kg", m->body_mass[i],
-                                                "mesh_url"));
+        const double *sz = m->body_size + 3 * i, *com = m->body_com + 3 * i;
+        json_array_append_new(bodies, json_pack("{s:s,s:s,s:[f,f,f],s:[f,f,f],s:b,s:f,s:n}", "name",
+                                                m->body_name[i], "shape", shape_name(m->body_shape[i]), "size_m",
+                                                sz[0], sz[1], sz[2], "com_m", com[0], com[1], com[2], "fixed",
+                                                m->body_fixed[i], "mass_kg", m->body_mass[i], "mesh_url"));
     }
     json_t *metrics = json_array();
     for (int i = 0; i < PD_NMETRIC; i++) json_array_append_new(metrics, json_string(pd_metric_names[i]));
