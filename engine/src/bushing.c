@@ -142,6 +142,12 @@ static void translational(rigid_system *s, int b, const bushing_frame *f, const 
 
 void bushing_apply(rigid_system *s, int b)
 {
+    int release = s->m->bushing_release[b];
+    if (release >= 0 && s->d->event_time[release] >= 0) {
+        for (int i = 0; i < 3; i++)
+            s->d->bushing_torque[3 * b + i] = s->d->bushing_force[3 * b + i] = 0.0;
+        return;
+    }
     bushing_frame f;
     frame_of(s->m, s->d, b, &f);
     const double *P = &s->d->param[s->m->bushing_param_adr[b]];

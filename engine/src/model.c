@@ -44,6 +44,7 @@ static int alloc_arrays(pt_model *m, int nbody, int nbushing, int nload)
     m->bushing_child_quat = zalloc((size_t)nbushing * 4, sizeof(double), &fail);
     m->bushing_rest_length = zalloc((size_t)nbushing, sizeof(double), &fail);
     m->bushing_distance = zalloc((size_t)nbushing, sizeof(int), &fail);
+    m->bushing_release = zalloc((size_t)nbushing, sizeof(int), &fail);
     m->bushing_param_adr = zalloc((size_t)nbushing, sizeof(int), &fail);
     m->load = zalloc((size_t)nload, sizeof *m->load, &fail);
     return fail ? -1 : 0;
@@ -153,8 +154,8 @@ pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
     if (err && errsz) err[0] = 0;
     pt_model *m = calloc(1, sizeof *m);
     int nbody = s->nbody + (s->has_neck && s->neck.model == PT_NECK_NM04);
-    int nbushing = s->has_neck ? (s->neck.model == PT_NECK_NM04 ? 2 : 1) : 0;
-    double bushing_p[2 * PT_BUSHING_NPARAM];
+    int nbushing = (s->has_neck ? (s->neck.model == PT_NECK_NM04 ? 2 : 1) : 0) + s->nbushing;
+    double bushing_p[(2 + PT_SPEC_MAX_BUSHING) * PT_BUSHING_NPARAM];
     if (!m || alloc_arrays(m, nbody, nbushing, s->nload) < 0) goto oom;
     snprintf(m->name, sizeof m->name, "%s", s->name);
     m->dt = s->dt;
@@ -165,6 +166,15 @@ pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
     for (int i = 0; i < s->nbody; i++) copy_body(m, i, &placed[i]);
     m->neck_bushing = m->neck_bushing_lower = -1;
     if (s->has_neck) compile_neck(m, s, &m->nbody, bushing_p);
+    for (int k = 0; k < m->nbushing; k++) m->bushing_release[k] = -1;
+    for (int i = 0; i < s->nbushing; i++) {
+        const spec_bushing *b = &s->bushing[i];
+        int k = m->nbushing++;
+        set_bushing(m, k, b->name, pt_body_index(m, b->parent), b->parent_anchor, pt_body_index(m, b->child),
+                    b->child_anchor, b->length, b->distance);
+        m->bushing_release[k] = b->release_event;
+        memcpy(bushing_p + k * PT_BUSHING_NPARAM, b->p, sizeof b->p);
+    }
 
     m->nfree = 0;
     for (int i = 0; i < m->nbody; i++) m->body_free_index[i] = m->body_fixed[i] ? -1 : m->nfree++;
@@ -203,7 +213,7 @@ void pt_model_free(pt_model *m)
                       m->body_angvel0, m->body_shape, m->body_size, m->body_free_index,
                       m->body_param_adr, m->bushing_name, m->bushing_parent, m->bushing_child,
                       m->bushing_parent_pos, m->bushing_parent_quat, m->bushing_child_pos,
-                      m->bushing_child_quat, m->bushing_rest_length, m->bushing_distance,
+                      m->bushing_child_quat, m->bushing_rest_length, m->bushing_distance, m->bushing_release,
                       m->bushing_param_adr, m->load, m->param_info, m->param_default};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) free(arrays[i]);
     contact_model_free(m->contact);

@@ -10,7 +10,7 @@
 #include <string.h>
 
 static const char *const top_keys[] = {"name", "description", "time_step_s", "duration_s",
-                                       "gravity", "bodies", "neck", "loads", "labour", "contact", NULL};
+                                       "gravity", "bodies", "neck", "loads", "labour", "contact", "bushings", NULL};
 static const char *const body_keys[] = {"name", "mass_kg", "inertia_kg_m2", "linear_damping_ns_per_m",
                                         "rotational_damping_nms_per_deg", "position_m", "orientation",
                                         "com_m", "velocity_m_per_s", "angular_velocity_deg_per_s",
@@ -215,6 +215,9 @@ static void read_top(json_t *root, pt_spec *s, spec_errors *e)
         s->has_neck = 1;
         spec_read_neck(neck, s->data_dir, s, e);
     }
+
+    json_t *bushings = json_object_get(root, "bushings");
+    if (bushings) spec_read_bushings(bushings, s, e);
 
     json_t *labour = json_object_get(root, "labour");
     if (labour) {

@@ -9,6 +9,7 @@
 
 #define PT_SPEC_MAX_BODY 16
 #define PT_SPEC_MAX_LOAD 32
+#define PT_SPEC_MAX_BUSHING 8
 
 typedef struct {
     char name[PT_NAME_LEN];
@@ -39,6 +40,15 @@ typedef struct {
 } spec_neck;
 
 typedef struct {
+    char name[PT_NAME_LEN], parent[PT_NAME_LEN], child[PT_NAME_LEN];
+    double parent_anchor[3], child_anchor[3]; /* in each body's frame, m */
+    double length;          /* rest length along the parent anchor's y, m */
+    int distance;           /* translation as one distance spring */
+    int release_event;      /* enum ptt_event after which the bushing lets go, -1 = never */
+    double p[PT_BUSHING_NPARAM];
+} spec_bushing;
+
+typedef struct {
     char body[PT_NAME_LEN];
     int frame_neck;         /* 1: axes of the neck's trunk anchor, 0: world */
     double force[3], torque[3];
@@ -66,6 +76,8 @@ struct pt_spec {
     spec_neck neck;
     int nload;
     spec_load load[PT_SPEC_MAX_LOAD];
+    int nbushing;           /* the "bushings" section (sacrum, coccyx, trunk upright spring) */
+    spec_bushing bushing[PT_SPEC_MAX_BUSHING];
     int has_labour;
     spec_labour labour;
     spec_contact contact;   /* contact.enabled = 0 when the scenario has no contact section */
@@ -78,6 +90,13 @@ void spec_read_labour(json_t *labour, pt_spec *spec, spec_errors *e);
 /* Bodies of the spec as the model starts them: a labour section's fetal position and pelvis
  * tilt applied to the head and trunk. */
 void spec_place_fetus(const pt_spec *spec, spec_body *out);
+
+/* Reads the "bushings" section (bodies must be read already). */
+void spec_read_bushings(json_t *list, pt_spec *spec, spec_errors *e);
+
+/* Bushing fields present in o overwrite p[] (SI); defaults for a fresh block. */
+void spec_read_bushing_fields(json_t *o, const char *path, double *p, spec_errors *e);
+void spec_bushing_defaults(double *p);
 
 /* Reads the "neck" section (with its preset) into spec->neck. */
 void spec_read_neck(json_t *neck, const char *data_dir, pt_spec *spec, spec_errors *e);

@@ -40,7 +40,7 @@ static void unknown_neck_keys(json_t *o, const char *path, int allow_sections, s
 }
 
 /* Bushing fields present in o overwrite p[]. */
-static void read_bushing_fields(json_t *o, const char *path, double *p, spec_errors *e)
+void spec_read_bushing_fields(json_t *o, const char *path, double *p, spec_errors *e)
 {
     for (int i = 0; i < pt_bushing_nfields; i++) {
         const bushing_field *f = &pt_bushing_fields[i];
@@ -50,7 +50,7 @@ static void read_bushing_fields(json_t *o, const char *path, double *p, spec_err
     }
 }
 
-static void bushing_defaults(double *p)
+void spec_bushing_defaults(double *p)
 {
     memset(p, 0, sizeof(double) * PT_BUSHING_NPARAM);
     p[PT_BP_LIMIT_FACTOR] = 1000.0; /* thesis 3.3.5 */
@@ -171,7 +171,7 @@ static void apply_preset(const char *data_dir, const char *name, const char *pat
             json_decref(seg);
         }
     }
-    read_bushing_fields(pre, where, n->p, e);
+    spec_read_bushing_fields(pre, where, n->p, e);
     json_decref(all);
 }
 
@@ -183,8 +183,8 @@ void spec_read_neck(json_t *o, const char *data_dir, pt_spec *spec, spec_errors 
     snprintf(n->child, sizeof n->child, "head");
     n->middle_mass = 0.05;
     n->middle_radius = 0.02;
-    bushing_defaults(n->p);
-    bushing_defaults(n->p_lower);
+    spec_bushing_defaults(n->p);
+    spec_bushing_defaults(n->p_lower);
     if (!spec_expect_object(o, "neck", e)) return;
     unknown_neck_keys(o, "neck", 1, e);
     if (json_object_get(o, "source") || json_object_get(o, "segments_group"))
@@ -193,12 +193,12 @@ void spec_read_neck(json_t *o, const char *data_dir, pt_spec *spec, spec_errors 
         apply_preset(data_dir, n->preset, "neck", n, e);
     read_model_name(o, "neck", &n->model, e);
     read_structure(o, "neck", n, e);
-    read_bushing_fields(o, "neck", n->p, e);
+    spec_read_bushing_fields(o, "neck", n->p, e);
     json_t *lower = json_object_get(o, "lower");
     if (lower) {
         if (spec_expect_object(lower, "neck.lower", e)) {
             unknown_neck_keys(lower, "neck.lower", 0, e);
-            read_bushing_fields(lower, "neck.lower", n->p_lower, e);
+            spec_read_bushing_fields(lower, "neck.lower", n->p_lower, e);
         }
         if (n->model != PT_NECK_NM04) spec_errorf(e, "neck.lower", "only the two-pivot model NM04 has a lower bushing");
     }

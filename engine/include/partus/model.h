@@ -104,6 +104,7 @@ typedef struct pt_model {
     double *bushing_child_pos;   /* nbushing x 3, anchor in the child body frame, m */
     double *bushing_child_quat;  /* nbushing x 4 */
     double *bushing_rest_length; /* nbushing, m, child anchor along the parent anchor's +y */
+    int *bushing_release;   /* nbushing, enum ptt_event after which it exerts nothing, -1 = never */
     int *bushing_distance;  /* nbushing, 1 = translation is one spring on the anchor distance
                                (NM01, NM02), 0 = three springs on the anchor offset (bushing) */
 
