@@ -2,6 +2,7 @@
  * Files are written under temporary names and renamed into place only when the run has
  * finished, so a failed run leaves nothing partial behind. */
 #include "cli.h"
+#include "plot.h"
 #include "partus/partus.h"
 
 #include <errno.h>
@@ -66,13 +67,16 @@ static void csv_header(FILE *f, const pt_model *m)
         fprintf(f, ",neck_flexion_deg,neck_axial_rotation_deg,neck_lateral_bending_deg,"
                    "neck_torque_bend_nm,neck_torque_twist_nm,neck_torque_lateral_nm,"
                    "neck_force_x_n,neck_force_y_n,neck_force_z_n,neck_stretch_m");
+    if (m->has_labour) fprintf(f, ",leading_point_y_m,station_cm,rotation_deg,expulsion_force_n");
     fprintf(f, ",kinetic_energy_j\n");
 }
 
-static void csv_row(FILE *f, const pt_model *m, const pt_data *d)
+static int csv_row(FILE *f, const pt_model *m, const pt_data *d, plot_series *plot)
 {
     pt_metrics_t x;
     pt_metrics(m, d, &x);
+    pt_labour_metrics l;
+    pt_labour_metrics_of(m, d, &l);
     fprintf(f, "%.6f", d->time);
     for (int b = 0; b < m->nbody; b++) {
         double p[3], q[4];
@@ -83,7 +87,43 @@ static void csv_row(FILE *f, const pt_model *m, const pt_data *d)
         fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", x.neck_flexion / PT_DEG,
                 x.neck_axial / PT_DEG, x.neck_lateral / PT_DEG, x.neck_torque[0], x.neck_torque[1],
                 x.neck_torque[2], x.neck_force[0], x.neck_force[1], x.neck_force[2], x.neck_stretch);
+    if (m->has_labour) fprintf(f, ",%.9g,%.6g,%.6g,%.6g", l.leading_y, l.station_cm, l.rotation_deg, l.expulsion_n);
     fprintf(f, ",%.9g\n", x.kinetic_energy);
+    return plot_append(plot, d->time, 100.0 * l.leading_y, l.rotation_deg, x.neck_flexion / PT_DEG,
+                       x.neck_lateral / PT_DEG, l.expulsion_n);
+}
+
+static int write_events(const char *path, const pt_model *m, const pt_data *d)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) return -1;
+    int order[PT_NEVENT], n = 0;
+    for (int e = 0; e < PT_NEVENT; e++)
+        if (pt_event_time(m, d, e) >= 0) order[n++] = e;
+    for (int i = 1; i < n; i++) /* by time, then by the order of the cardinal movements */
+        for (int j = i; j > 0 && pt_event_time(m, d, order[j]) < pt_event_time(m, d, order[j - 1]); j--) {
+            int t = order[j];
+            order[j] = order[j - 1];
+            order[j - 1] = t;
+        }
+    fprintf(f, "{\n  \"scenario\": \"%s\",\n  \"events\": [", m->name);
+    for (int i = 0; i < n; i++)
+        fprintf(f, "%s\n    {\"event\": \"%s\", \"time_s\": %.3f}", i ? "," : "", pt_event_name(order[i]),
+                pt_event_time(m, d, order[i]));
+    fprintf(f, "%s],\n", n ? "\n  " : "");
+    if (m->has_labour) {
+        pt_labour_metrics l;
+        pt_labour_metrics_of(m, d, &l);
+        fprintf(f, "  \"arrest\": \"%s\",\n  \"start_position\": \"%s\",\n  \"final_position\": \"%s\",\n"
+                   "  \"final_station_cm\": %.2f,\n  \"delivered\": %s\n}\n",
+                pt_arrest_name(pt_arrest_reason(m, d)),
+                m->fetal_position >= 0 ? pt_position_name(m->fetal_position) : "as written",
+                pt_position_name(pt_position_nearest(l.rotation_deg)), l.station_cm,
+                pt_event_time(m, d, PT_EV_EXPULSION) >= 0 ? "true" : "false");
+    } else {
+        fprintf(f, "  \"arrest\": \"none\",\n  \"delivered\": false\n}\n");
+    }
+    return fclose(f);
 }
 
 static double now_s(void)
@@ -132,13 +172,18 @@ int cli_run(int argc, char **argv)
         pt_model_free(m);
         return 2;
     }
-    char dir[1024], csv[1100], csv_tmp[1110], sum[1100], sum_tmp[1110];
+    char dir[1024], csv[1100], csv_tmp[1110], sum[1100], sum_tmp[1110], ev[1100], ev_tmp[1110], svg[1100], svg_tmp[1110];
     snprintf(dir, sizeof dir, "%s", o.out ? o.out : "out");
     if (!o.out) snprintf(dir, sizeof dir, "out/%s", m->name);
     snprintf(csv, sizeof csv, "%s/metrics.csv", dir);
     snprintf(sum, sizeof sum, "%s/summary.json", dir);
     snprintf(csv_tmp, sizeof csv_tmp, "%s.partial", csv);
     snprintf(sum_tmp, sizeof sum_tmp, "%s.partial", sum);
+    snprintf(ev, sizeof ev, "%s/events.json", dir);
+    snprintf(svg, sizeof svg, "%s/plot.svg", dir);
+    snprintf(ev_tmp, sizeof ev_tmp, "%s.partial", ev);
+    snprintf(svg_tmp, sizeof svg_tmp, "%s.partial", svg);
+    plot_series plot = {0};
     pt_data *d = pt_data_create(m);
     FILE *f = NULL;
     int rc = 1;
@@ -152,27 +197,39 @@ int cli_run(int argc, char **argv)
     long long every = (long long)(1.0 / (o.sample_hz * m->dt) + 0.5);
     if (every < 1) every = 1;
     double t0 = now_s();
-    csv_row(f, m, d);
+    int oom = csv_row(f, m, d, &plot) < 0;
     for (long long i = 1; i <= nsteps; i++) {
         pt_step(m, d);
-        if (i % every == 0 || i == nsteps) csv_row(f, m, d);
+        if (i % every == 0 || i == nsteps) oom |= csv_row(f, m, d, &plot) < 0;
     }
+    if (oom) { fprintf(stderr, "partus run: out of memory keeping the plotted series\n"); goto done; }
     double wall = now_s() - t0;
     if (fclose(f) != 0) { f = NULL; fprintf(stderr, "partus run: writing %s failed\n", csv_tmp); goto done; }
     f = NULL;
-    if (write_summary(sum_tmp, m, d, o.scenario, wall) != 0 || rename(csv_tmp, csv) != 0 || rename(sum_tmp, sum) != 0) {
+    double event_t[PT_NEVENT];
+    const char *event_name[PT_NEVENT];
+    for (int e = 0; e < PT_NEVENT; e++) {
+        event_t[e] = pt_event_time(m, d, e);
+        event_name[e] = pt_event_name(e);
+    }
+    if (write_summary(sum_tmp, m, d, o.scenario, wall) != 0 || write_events(ev_tmp, m, d) != 0 ||
+        plot_write_svg(svg_tmp, m->name, &plot, event_t, event_name, PT_NEVENT) != 0 || rename(csv_tmp, csv) != 0 ||
+        rename(sum_tmp, sum) != 0 || rename(ev_tmp, ev) != 0 || rename(svg_tmp, svg) != 0) {
         fprintf(stderr, "partus run: cannot write results in %s: %s\n", dir, strerror(errno));
         goto done;
     }
-    printf("%s: %.3f s simulated in %.3f s (real-time factor %.1f), %lld warnings\n  %s\n  %s\n", m->name,
-           d->time, wall, wall > 0 ? d->time / wall : 0.0, (long long)d->warnings, csv, sum);
+    printf("%s: %.3f s simulated in %.3f s (real-time factor %.1f), %lld warnings\n  %s\n  %s\n  %s\n  %s\n",
+           m->name, d->time, wall, wall > 0 ? d->time / wall : 0.0, (long long)d->warnings, csv, sum, ev, svg);
     rc = 0;
 done:
     if (f) fclose(f);
     if (rc) {
         remove(csv_tmp);
         remove(sum_tmp);
+        remove(ev_tmp);
+        remove(svg_tmp);
     }
+    plot_free(&plot);
     pt_data_free(d);
     pt_model_free(m);
     return rc;

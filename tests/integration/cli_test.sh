@@ -36,6 +36,9 @@ if [ $rc -eq 0 ] && [[ $header == time_s,*head_y_m*neck_flexion_deg* ]] \
    && /usr/bin/python3 -c "import json,sys; d=json.load(open('$tmp/run/summary.json')); sys.exit(0 if d['steps']==8000 and d['warnings']==0 else 1)" \
    && awk -v f="$flex" 'BEGIN { exit !(f > 19.9 && f < 20.01) }'; then
   pass run_writes_metrics_and_summary; else fail run_writes_metrics_and_summary "rc=$rc flex=$flex $out"; fi
+if /usr/bin/python3 -c "import json,sys; d=json.load(open('$tmp/run/events.json')); sys.exit(0 if d['events']==[] and d['delivered'] is False else 1)" \
+   && grep -q "<svg" "$tmp/run/plot.svg" && [ "$(grep -c '<polyline' "$tmp/run/plot.svg")" -eq 5 ]; then
+  pass run_writes_events_and_plot; else fail run_writes_events_and_plot "$(ls "$tmp/run")"; fi
 if ls "$tmp/run" | grep -q partial; then fail run_leaves_no_partial_files "$(ls "$tmp/run")"; else pass run_leaves_no_partial_files; fi
 
 # run: an invalid scenario writes nothing
