@@ -237,3 +237,97 @@ char *ptu_mesh_read_file(const char *path, size_t *len, char *err, size_t errsz)
     *len = n;
     return buf;
 }
+
+void ptu_mvec_init(ptu_mvec *v, size_t esz, size_t max)
+{
+    memset(v, 0, sizeof *v);
+    v->esz = esz;
+    v->max = max;
+}
+
+int ptu_mvec_push(ptu_mvec *v, const void *elem)
+{
+    if (v->n >= v->max) return -1;
+    if (v->n == v->cap) {
+        size_t cap = v->cap ? 2 * v->cap : 256;
+        if (cap > v->max) cap = v->max;
+        void *p = realloc(v->p, cap * v->esz);
+        if (!p) return -1;
+        v->p = p;
+        v->cap = cap;
+    }
+    memcpy((char *)v->p + v->n * v->esz, elem, v->esz);
+    v->n++;
+    return 0;
+}
+
+void ptu_mvec_free(ptu_mvec *v)
+{
+    free(v->p);
+    v->p = NULL;
+    v->n = v->cap = 0;
+}
+
+void ptu_tetcollect_init(ptu_tetcollect *c)
+{
+    ptu_mvec_init(&c->node_id, sizeof(long), PT_MESH_MAX_NODES);
+    ptu_mvec_init(&c->node_xyz, 3 * sizeof(double), PT_MESH_MAX_NODES);
+    ptu_mvec_init(&c->elem_ids, 4 * sizeof(long), PT_MESH_MAX_ELEMS);
+    ptu_mvec_init(&c->elem_line, sizeof(int), PT_MESH_MAX_ELEMS);
+}
+
+void ptu_tetcollect_free(ptu_tetcollect *c)
+{
+    ptu_mvec_free(&c->node_id);
+    ptu_mvec_free(&c->node_xyz);
+    ptu_mvec_free(&c->elem_ids);
+    ptu_mvec_free(&c->elem_line);
+}
+
+int ptu_tetcollect_node(ptu_tetcollect *c, long id, const double xyz[3])
+{
+    return ptu_mvec_push(&c->node_id, &id) == 0 && ptu_mvec_push(&c->node_xyz, xyz) == 0 ? 0 : -1;
+}
+
+int ptu_tetcollect_elem(ptu_tetcollect *c, const long ids[4], int line)
+{
+    return ptu_mvec_push(&c->elem_ids, ids) == 0 && ptu_mvec_push(&c->elem_line, &line) == 0 ? 0 : -1;
+}
+
+int ptu_tetcollect_build(ptu_tetcollect *c, pt_tetmesh *out, const char *fmt, char *err, size_t errsz)
+{
+    memset(out, 0, sizeof *out);
+    int nn = (int)c->node_id.n, ne = (int)c->elem_ids.n;
+    if (nn == 0 || ne == 0) {
+        ptu_mesh_errf(err, errsz, "%s: no %s found", fmt, nn == 0 ? "nodes" : "4-node tetrahedra");
+        return -1;
+    }
+    ptu_midmap map;
+    long dup = 0;
+    if (ptu_midmap_build(&map, c->node_id.p, nn, &dup) != 0) {
+        ptu_mesh_errf(err, errsz, "%s: node id %ld appears twice", fmt, dup);
+        return -1;
+    }
+    if (pt_tetmesh_alloc(out, nn, ne) != 0) {
+        ptu_midmap_free(&map);
+        ptu_mesh_errf(err, errsz, "%s: out of memory", fmt);
+        return -1;
+    }
+    memcpy(out->node, c->node_xyz.p, (size_t)nn * 3 * sizeof(double));
+    const long *ids = c->elem_ids.p;
+    const int *lines = c->elem_line.p;
+    for (int e = 0; e < ne; e++) {
+        for (int a = 0; a < 4; a++) {
+            int k = ptu_midmap_find(&map, ids[4 * e + a]);
+            if (k < 0) {
+                ptu_mesh_errf(err, errsz, "%s line %d: element refers to undefined node %ld", fmt, lines[e], ids[4 * e + a]);
+                ptu_midmap_free(&map);
+                pt_tetmesh_free(out);
+                return -1;
+            }
+            out->elem[4 * e + a] = k;
+        }
+    }
+    ptu_midmap_free(&map);
+    return 0;
+}

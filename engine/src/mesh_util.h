@@ -5,6 +5,8 @@
 
 #include <stddef.h>
 
+#include "partus/mesh.h"
+
 void ptu_mesh_errf(char *err, size_t errsz, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 typedef struct {
@@ -43,6 +45,34 @@ int ptu_midmap_build(ptu_midmap *m, const long *ids, int n, long *dup);
 /* -1 when absent. */
 int ptu_midmap_find(const ptu_midmap *m, long id);
 void ptu_midmap_free(ptu_midmap *m);
+
+/* A growable array of fixed-size elements, capped so a hostile file cannot exhaust memory. */
+typedef struct {
+    void *p;
+    size_t n, cap, esz, max;
+} ptu_mvec;
+void ptu_mvec_init(ptu_mvec *v, size_t esz, size_t max);
+/* Appends one element; -1 when out of memory or past max. */
+int ptu_mvec_push(ptu_mvec *v, const void *elem);
+void ptu_mvec_free(ptu_mvec *v);
+
+/* Collected by a tetrahedral reader: node ids and coordinates, element corner ids and the line
+ * each element came from (for messages). */
+typedef struct {
+    ptu_mvec node_id;  /* long */
+    ptu_mvec node_xyz; /* double[3] */
+    ptu_mvec elem_ids; /* long[4] */
+    ptu_mvec elem_line; /* int */
+} ptu_tetcollect;
+void ptu_tetcollect_init(ptu_tetcollect *c);
+void ptu_tetcollect_free(ptu_tetcollect *c);
+int ptu_tetcollect_node(ptu_tetcollect *c, long id, const double xyz[3]);
+int ptu_tetcollect_elem(ptu_tetcollect *c, const long ids[4], int line);
+/* Maps ids to indices and fills out; fmt names the format in messages. */
+int ptu_tetcollect_build(ptu_tetcollect *c, pt_tetmesh *out, const char *fmt, char *err, size_t errsz);
+
+/* Triangle soup (ntri x 9 corner coordinates) to an indexed mesh, exact duplicates merged. */
+int ptu_mesh_weld(const double *corners, int ntri, pt_trimesh *out, const char *fmt, char *err, size_t errsz);
 
 /* Reads a whole file; *len gets its size. NULL with err filled on failure. */
 char *ptu_mesh_read_file(const char *path, size_t *len, char *err, size_t errsz);
