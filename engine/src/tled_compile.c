@@ -16,6 +16,7 @@ pt_tled_def pt_tled_default_def(void)
     d.safety = 0.9;
     d.target_dt = 0.0;
     d.min_jacobian = 0.01;
+    d.parallel_min_elems = 2048;
     return d;
 }
 
@@ -78,6 +79,10 @@ static int check_def(const pt_tled_def *d, char *err, size_t errsz)
     }
     if (!(d->target_dt >= 0 && d->target_dt < 10)) {
         ptu_tled_errf(err, errsz, "tled: target_dt %g s must be in [0, 10)", d->target_dt);
+        return -1;
+    }
+    if (d->parallel_min_elems < 0) {
+        ptu_tled_errf(err, errsz, "tled: parallel_min_elems %d must be non-negative", d->parallel_min_elems);
         return -1;
     }
     if (!(d->min_jacobian >= 0 && d->min_jacobian < 1)) {
@@ -161,6 +166,7 @@ int pt_tled_compile(const pt_tetmesh *mesh, const pt_tled_def *def, pt_tled_mode
     m->material = def->material;
     m->damping = def->damping;
     m->min_jacobian = def->min_jacobian;
+    m->parallel_min_elems = def->parallel_min_elems;
     memcpy(m->x0, mesh->node, (size_t)m->nnode * 3 * sizeof *m->x0);
     int ne = m->nelem;
     double min_alt = INFINITY;

@@ -161,7 +161,7 @@ void ptu_tled_gather(const pt_tled_model *m, const double *fe, int n, double f[3
 int pt_tled_internal_forces(const pt_tled_model *m, const double *u, double *fe, double *f_int)
 {
     int bad = 0;
-#pragma omp parallel
+#pragma omp parallel if (m->nelem >= m->parallel_min_elems)
     {
         ptu_tled_elements(m, u, fe, &bad);
 #pragma omp for schedule(static)

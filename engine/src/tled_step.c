@@ -85,7 +85,7 @@ int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w
     for (int k = 0; k < nsub; k++) {
         int bad = 0, blown = 0;
         const int first = k == 0;
-#pragma omp parallel
+#pragma omp parallel if (m->nelem >= m->parallel_min_elems)
         {
             ptu_tled_elements(m, s->u, w->fe, &bad);
             if (!bad) {

@@ -217,6 +217,7 @@ static void loaded_block(pt_tetmesh *mesh, pt_tled_model *m, double load)
         if (mesh->node[3 * n] == 1) loads[nl++] = (pt_tled_nodal_load){n, {0, -load, 0.3 * load}};
     }
     pt_tled_def def = pt_tled_default_def();
+    def.parallel_min_elems = 0;
     def.damping = 20;
     def.fixed = fixed, def.nfixed = nf;
     def.loads = loads, def.nloads = nl;

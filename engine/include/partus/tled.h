@@ -51,6 +51,8 @@ typedef struct {
     double safety;       /* stable substep = safety * dt_bound, in (0, 1] */
     double target_dt;    /* s; when above the stable substep, density is scaled to reach it (0: off) */
     double min_jacobian; /* an element whose volume ratio J falls to this counts as inverted */
+    int parallel_min_elems; /* below this many elements the step runs on one thread (results are
+                             * the same either way; only the start-up cost of a team differs) */
     const int *fixed;    /* nfixed node indices held at their reference position */
     int nfixed;
     const pt_trimesh *fixed_surface; /* nodes within fixed_distance of it are held too (NULL: none) */
@@ -64,7 +66,7 @@ typedef struct {
 } pt_tled_def;
 
 /* Thesis material (K = 1 MPa, G = 66 kPa, rho = 1000 kg/m^3), no damping, safety 0.9,
- * no mass scaling, min_jacobian 0.01, no boundary conditions. */
+ * no mass scaling, min_jacobian 0.01, parallel from 2048 elements, no boundary conditions. */
 pt_tled_def pt_tled_default_def(void);
 
 typedef struct {
@@ -73,6 +75,7 @@ typedef struct {
     pt_tled_material material;
     double damping;      /* 1/s */
     double min_jacobian;
+    int parallel_min_elems;
     double *x0;          /* nnode x 3, reference positions, m */
     int *elem;           /* 4 x nelem: corner a of element e is elem[a*nelem + e] */
     /* 3 x 3 x nelem: dh_a/dX_i of corners a = 0..2 at dhdx[(3a + i)*nelem + e]; corner 3's is
