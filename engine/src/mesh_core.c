@@ -28,14 +28,14 @@ void pt_tetmesh_free(pt_tetmesh *m)
     memset(m, 0, sizeof *m);
 }
 
-int pt_trimesh_alloc(pt_trimesh *m, int nvert, int ntri)
+int pt_surfmesh_alloc(pt_surfmesh *m, int nvert, int ntri)
 {
     memset(m, 0, sizeof *m);
     if (nvert < 0 || ntri < 0 || nvert > PT_MESH_MAX_NODES || ntri > PT_MESH_MAX_ELEMS) return -1;
     m->vert = calloc((size_t)nvert * 3 + 1, sizeof *m->vert);
     m->tri = calloc((size_t)ntri * 3 + 1, sizeof *m->tri);
     if (!m->vert || !m->tri) {
-        pt_trimesh_free(m);
+        pt_surfmesh_free(m);
         return -1;
     }
     m->nvert = nvert;
@@ -43,7 +43,7 @@ int pt_trimesh_alloc(pt_trimesh *m, int nvert, int ntri)
     return 0;
 }
 
-void pt_trimesh_free(pt_trimesh *m)
+void pt_surfmesh_free(pt_surfmesh *m)
 {
     free(m->vert);
     free(m->tri);
@@ -120,7 +120,7 @@ static int face_cmp(const void *pa, const void *pb)
     return 0;
 }
 
-int pt_tetmesh_boundary(const pt_tetmesh *m, pt_trimesh *out, char *err, size_t errsz)
+int pt_tetmesh_boundary(const pt_tetmesh *m, pt_surfmesh *out, char *err, size_t errsz)
 {
     /* Faces of a positive tetrahedron (0,1,2,3) whose counter-clockwise normal points out. */
     static const int local[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
@@ -154,7 +154,7 @@ int pt_tetmesh_boundary(const pt_tetmesh *m, pt_trimesh *out, char *err, size_t 
         if (j - i == 1) f[nb++] = f[i];
         i = j;
     }
-    if (pt_trimesh_alloc(out, m->nnode, nb) != 0) {
+    if (pt_surfmesh_alloc(out, m->nnode, nb) != 0) {
         free(f);
         ptu_mesh_errf(err, errsz, "mesh: out of memory for %d boundary faces", nb);
         return -1;

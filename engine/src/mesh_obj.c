@@ -21,7 +21,7 @@ static int corner(const char *w, long *idx)
     return end != w && (*end == 0 || *end == '/') && *idx != 0;
 }
 
-int pt_mesh_read_obj(const char *buf, size_t len, pt_trimesh *out, char *err, size_t errsz)
+int pt_mesh_read_obj(const char *buf, size_t len, pt_surfmesh *out, char *err, size_t errsz)
 {
     memset(out, 0, sizeof *out);
     ptu_mlex lx;
@@ -63,13 +63,13 @@ int pt_mesh_read_obj(const char *buf, size_t len, pt_trimesh *out, char *err, si
         ptu_mlex_skip_line(&lx);
     }
     if (tri.n == 0) FAIL("obj: no faces");
-    if (pt_trimesh_alloc(out, (int)vert.n, (int)tri.n) != 0) FAIL("obj: out of memory");
+    if (pt_surfmesh_alloc(out, (int)vert.n, (int)tri.n) != 0) FAIL("obj: out of memory");
     memcpy(out->vert, vert.p, vert.n * 3 * sizeof(double));
     const long *t = tri.p;
     const int *tl = tline.p;
     for (size_t k = 0; k < 3 * tri.n; k++) {
         if (t[k] > (long)vert.n) {
-            pt_trimesh_free(out);
+            pt_surfmesh_free(out);
             FAIL("obj line %d: face refers to vertex %ld of %zu", tl[k / 3], t[k], vert.n);
         }
         out->tri[k] = (int)(t[k] - 1);

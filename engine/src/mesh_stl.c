@@ -29,11 +29,11 @@ static int corner_cmp(const void *a, const void *b)
 }
 
 /* Triangle soup (3 corners per triangle) to an indexed mesh with exact duplicates merged. */
-int ptu_mesh_weld(const double *corners, int ntri, pt_trimesh *out, const char *fmt, char *err, size_t errsz)
+int ptu_mesh_weld(const double *corners, int ntri, pt_surfmesh *out, const char *fmt, char *err, size_t errsz)
 {
     int nc = 3 * ntri;
     corner_rec *r = malloc(((size_t)nc + 1) * sizeof *r);
-    if (!r || pt_trimesh_alloc(out, nc, ntri) != 0) {
+    if (!r || pt_surfmesh_alloc(out, nc, ntri) != 0) {
         free(r);
         ptu_mesh_errf(err, errsz, "%s: out of memory for %d triangles", fmt, ntri);
         return -1;
@@ -64,7 +64,7 @@ static float le_float(const unsigned char *p)
     return f;
 }
 
-static int read_binary(const unsigned char *b, uint32_t n, pt_trimesh *out, char *err, size_t errsz)
+static int read_binary(const unsigned char *b, uint32_t n, pt_surfmesh *out, char *err, size_t errsz)
 {
     double *c = malloc(((size_t)n * 9 + 1) * sizeof *c);
     if (!c) FAIL("stl: out of memory for %u triangles", n);
@@ -92,7 +92,7 @@ static int keyword(ptu_mlex *lx, const char *want)
     return ptu_mlex_word(lx, w, sizeof w, 0) && strcasecmp(w, want) == 0;
 }
 
-static int read_ascii(const char *buf, size_t len, pt_trimesh *out, char *err, size_t errsz)
+static int read_ascii(const char *buf, size_t len, pt_surfmesh *out, char *err, size_t errsz)
 {
     ptu_mlex lx;
     ptu_mlex_init(&lx, buf, len);
@@ -128,7 +128,7 @@ fail:
     return -1;
 }
 
-int pt_mesh_read_stl(const char *buf, size_t len, pt_trimesh *out, char *err, size_t errsz)
+int pt_mesh_read_stl(const char *buf, size_t len, pt_surfmesh *out, char *err, size_t errsz)
 {
     memset(out, 0, sizeof *out);
     const unsigned char *b = (const unsigned char *)buf;

@@ -72,7 +72,7 @@ int ptu_tetcollect_elem(ptu_tetcollect *c, const long ids[4], int line);
 int ptu_tetcollect_build(ptu_tetcollect *c, pt_tetmesh *out, const char *fmt, char *err, size_t errsz);
 
 /* Triangle soup (ntri x 9 corner coordinates) to an indexed mesh, exact duplicates merged. */
-int ptu_mesh_weld(const double *corners, int ntri, pt_trimesh *out, const char *fmt, char *err, size_t errsz);
+int ptu_mesh_weld(const double *corners, int ntri, pt_surfmesh *out, const char *fmt, char *err, size_t errsz);
 
 /* Reads a whole file; *len gets its size. NULL with err filled on failure. */
 char *ptu_mesh_read_file(const char *path, size_t *len, char *err, size_t errsz);

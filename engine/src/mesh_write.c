@@ -162,11 +162,11 @@ int pt_mesh_load_tet(const char *path, pt_tetmesh *out, char *err, size_t errsz)
     return rc;
 }
 
-int pt_mesh_load_surface(const char *path, pt_trimesh *out, char *err, size_t errsz)
+int pt_mesh_load_surface(const char *path, pt_surfmesh *out, char *err, size_t errsz)
 {
     memset(out, 0, sizeof *out);
     const char *ext = extension(path);
-    int (*reader)(const char *, size_t, pt_trimesh *, char *, size_t) =
+    int (*reader)(const char *, size_t, pt_surfmesh *, char *, size_t) =
         strcasecmp(ext, "stl") == 0 ? pt_mesh_read_stl : strcasecmp(ext, "obj") == 0 ? pt_mesh_read_obj : NULL;
     if (!reader) {
         ptu_mesh_errf(err, errsz, "%s: unknown surface mesh extension (stl or obj)", path);

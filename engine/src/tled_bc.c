@@ -73,7 +73,7 @@ int ptu_tled_compile_bc(pt_tled_model *m, const pt_tled_def *def, char *err, siz
         m->dmask[def->fixed[k]] = 7;
     }
     if (def->fixed_surface) {
-        const pt_trimesh *s = def->fixed_surface;
+        const pt_surfmesh *s = def->fixed_surface;
         if (!(def->fixed_distance >= 0)) {
             ptu_tled_errf(err, errsz, "tled: fixed_distance %g m must be non-negative", def->fixed_distance);
             return -1;

@@ -28,7 +28,7 @@ static void box_is_conforming(void)
         CHECK_EQ_INT(m.nnode, 5 * 4 * 6);
         CHECK_EQ_INT(m.nelem, 4 * 3 * 5 * (int)splits[s]);
         CHECK_REL(total_volume(&m), 2 * 0.5 * 0.3, 1e-12);
-        pt_trimesh b;
+        pt_surfmesh b;
         CHECK(pt_tetmesh_boundary(&m, &b, err, sizeof err) == 0);
         /* Two triangles per boundary cell face. */
         CHECK_EQ_INT(b.ntri, 2 * 2 * (4 * 3 + 3 * 5 + 4 * 5));
@@ -40,7 +40,7 @@ static void box_is_conforming(void)
             flux += pt_tet_signed_volume(o, p, q, r);
         }
         CHECK_REL(flux, 0.3, 1e-12);
-        pt_trimesh_free(&b);
+        pt_surfmesh_free(&b);
         pt_tetmesh_free(&m);
     }
 }

@@ -116,7 +116,7 @@ static void malformed_tetrahedral_files(void)
 static const double tet_corners[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 static const int tet_faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
 
-static void check_tet_surface(const pt_trimesh *s)
+static void check_tet_surface(const pt_surfmesh *s)
 {
     CHECK_EQ_INT(s->nvert, 4);
     CHECK_EQ_INT(s->ntri, 4);
@@ -140,11 +140,11 @@ static void reads_surface_formats(void)
         n += (size_t)snprintf(ascii + n, sizeof ascii - n, "    endloop\n  endfacet\n");
     }
     n += (size_t)snprintf(ascii + n, sizeof ascii - n, "endsolid tet\n");
-    pt_trimesh s;
+    pt_surfmesh s;
     char err[256];
     CHECK_MSG(pt_mesh_read_stl(ascii, n, &s, err, sizeof err) == 0, "%s", err);
     check_tet_surface(&s);
-    pt_trimesh_free(&s);
+    pt_surfmesh_free(&s);
 
     /* The same as binary, with a header that starts with "solid" as some exporters write. */
     unsigned char bin[84 + 4 * 50];
@@ -162,18 +162,18 @@ static void reads_surface_formats(void)
             }
     CHECK_MSG(pt_mesh_read_stl((const char *)bin, sizeof bin, &s, err, sizeof err) == 0, "%s", err);
     check_tet_surface(&s);
-    pt_trimesh_free(&s);
+    pt_surfmesh_free(&s);
 
     const char *obj = "# tetrahedron\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\n"
                       "f 1 3 2\nf 1//1 2//1 4//1\nf -4/1 -1/1 -2/1\ng side\nf 2 3 4\n";
     CHECK_MSG(pt_mesh_read_obj(obj, strlen(obj), &s, err, sizeof err) == 0, "%s", err);
     check_tet_surface(&s);
-    pt_trimesh_free(&s);
+    pt_surfmesh_free(&s);
     /* A quad becomes two triangles. */
     const char *quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
     CHECK_MSG(pt_mesh_read_obj(quad, strlen(quad), &s, err, sizeof err) == 0, "%s", err);
     CHECK_EQ_INT(s.ntri, 2);
-    pt_trimesh_free(&s);
+    pt_surfmesh_free(&s);
 
     /* Malformed: the line or byte is named and nothing is returned. */
     char broken[2048];
@@ -270,7 +270,7 @@ static void writers_round_trip(void)
     CHECK_MSG(strstr(err, "/nonexistent/a.msh") != NULL, "message: %s", err);
     CHECK(pt_mesh_load_tet("mesh.stl", &back, err, sizeof err) != 0);
     CHECK_MSG(strstr(err, "unknown tetrahedral mesh extension") != NULL, "message: %s", err);
-    pt_trimesh sm;
+    pt_surfmesh sm;
     CHECK(pt_mesh_load_surface("mesh.msh", &sm, err, sizeof err) != 0);
     /* A malformed file names the file and the line. */
     snprintf(path, sizeof path, "%s/bad.vtk", tmpdir);

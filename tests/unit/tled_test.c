@@ -351,8 +351,8 @@ static void boundary_conditions(void)
 {
     pt_tetmesh mesh = box(4, 2, 2, PTT_SPLIT5);
     /* The x = 0 face as a surface a little outside the mesh: nodes within 1 mm of it are fixed. */
-    pt_trimesh wall;
-    CHECK(pt_trimesh_alloc(&wall, 4, 2) == 0);
+    pt_surfmesh wall;
+    CHECK(pt_surfmesh_alloc(&wall, 4, 2) == 0);
     double v[12] = {-0.0005, -1, -1, -0.0005, 2, -1, -0.0005, 2, 2, -0.0005, -1, 2};
     int t[6] = {0, 1, 2, 0, 2, 3};
     memcpy(wall.vert, v, sizeof v);
@@ -396,7 +396,7 @@ static void boundary_conditions(void)
     wall.tri[1] = 7;
     CHECK(pt_tled_compile(&mesh, &def, &m, err, sizeof err) != 0);
     CHECK_MSG(strstr(err, "fixed surface triangle 0") != NULL, "message: %s", err);
-    pt_trimesh_free(&wall);
+    pt_surfmesh_free(&wall);
     pt_tetmesh_free(&mesh);
 }
 

@@ -41,7 +41,7 @@ static cube_result run_cube(int nc)
     int *fixed = malloc(sizeof(int) * mesh.nnode), nf = 0;
     for (int n = 0; n < mesh.nnode; n++)
         if (mesh.node[3 * n + 1] == 0.0) fixed[nf++] = n;
-    pt_trimesh bnd;
+    pt_surfmesh bnd;
     CHECK(pt_tetmesh_boundary(&mesh, &bnd, err, sizeof err) == 0);
     pt_tled_surface_load *sl = malloc(sizeof *sl * bnd.ntri);
     int ns = 0;
@@ -91,7 +91,7 @@ static cube_result run_cube(int nc)
     pt_tled_scratch_free(&w);
     pt_tled_state_free(&s);
     pt_tled_model_free(&m);
-    pt_trimesh_free(&bnd);
+    pt_surfmesh_free(&bnd);
     free(sl);
     free(fixed);
     pt_tetmesh_free(&mesh);

@@ -24,7 +24,7 @@ typedef struct {
     int ntri;
     double *vert; /* nvert x 3, m */
     int *tri;     /* ntri x 3, 0-based vertex indices, counter-clockwise seen from outside */
-} pt_trimesh;
+} pt_surfmesh;
 
 /* Hard limits the readers enforce so that a hostile file cannot exhaust memory. */
 #define PT_MESH_MAX_NODES 20000000
@@ -32,8 +32,8 @@ typedef struct {
 
 int pt_tetmesh_alloc(pt_tetmesh *m, int nnode, int nelem); /* arrays zeroed */
 void pt_tetmesh_free(pt_tetmesh *m);
-int pt_trimesh_alloc(pt_trimesh *m, int nvert, int ntri);
-void pt_trimesh_free(pt_trimesh *m);
+int pt_surfmesh_alloc(pt_surfmesh *m, int nvert, int ntri);
+void pt_surfmesh_free(pt_surfmesh *m);
 
 /* Signed volume of tetrahedron (a, b, c, d): positive when d lies on the side of the
  * triangle (a, b, c) towards which its counter-clockwise normal points. m^3. */
@@ -45,18 +45,18 @@ int pt_tetmesh_check(const pt_tetmesh *m, double rel_tol, char *err, size_t errs
 
 /* The boundary faces (faces used by one element), oriented outwards. out->vert is a copy of
  * m->node, so triangle indices are mesh node indices. */
-int pt_tetmesh_boundary(const pt_tetmesh *m, pt_trimesh *out, char *err, size_t errsz);
+int pt_tetmesh_boundary(const pt_tetmesh *m, pt_surfmesh *out, char *err, size_t errsz);
 
 /* ---- readers: from memory (the fuzz targets call these) and from a file by extension ---- */
 int pt_mesh_read_msh(const char *buf, size_t len, pt_tetmesh *out, char *err, size_t errsz);
 int pt_mesh_read_inp(const char *buf, size_t len, pt_tetmesh *out, char *err, size_t errsz);
 int pt_mesh_read_vtk(const char *buf, size_t len, pt_tetmesh *out, char *err, size_t errsz);
-int pt_mesh_read_stl(const char *buf, size_t len, pt_trimesh *out, char *err, size_t errsz);
-int pt_mesh_read_obj(const char *buf, size_t len, pt_trimesh *out, char *err, size_t errsz);
+int pt_mesh_read_stl(const char *buf, size_t len, pt_surfmesh *out, char *err, size_t errsz);
+int pt_mesh_read_obj(const char *buf, size_t len, pt_surfmesh *out, char *err, size_t errsz);
 /* .msh, .inp, .vtk */
 int pt_mesh_load_tet(const char *path, pt_tetmesh *out, char *err, size_t errsz);
 /* .stl, .obj */
-int pt_mesh_load_surface(const char *path, pt_trimesh *out, char *err, size_t errsz);
+int pt_mesh_load_surface(const char *path, pt_surfmesh *out, char *err, size_t errsz);
 
 /* ---- writers ---- */
 /* Abaqus INP with *NODE and *ELEMENT, TYPE=C3D4 (1-based ids). */

@@ -55,7 +55,7 @@ typedef struct {
                              * the same either way; only the start-up cost of a team differs) */
     const int *fixed;    /* nfixed node indices held at their reference position */
     int nfixed;
-    const pt_trimesh *fixed_surface; /* nodes within fixed_distance of it are held too (NULL: none) */
+    const pt_surfmesh *fixed_surface; /* nodes within fixed_distance of it are held too (NULL: none) */
     double fixed_distance;           /* m */
     const pt_tled_dirichlet *dirichlet; /* prescribed displacements */
     int ndirichlet;
