@@ -300,7 +300,9 @@ int pt_implicit_step(const pt_tled_model *m, pt_implicit *im, pt_tled_state *s, 
         double up = s->u[k] - v * h;
         /* M (u1 - 2u + up)/h^2 + alpha M (u1 - u)/h = kappa M (u1 - utilde) */
         im->utilde[k] = ((2.0 * s->u[k] - up) / (h * h) + m->damping * s->u[k] / h) / kappa;
-        im->u[k] = im->dof[k] >= 0 ? s->u[k] + v * h : s->u[k];
+        /* Newton starts from the current state: extrapolating the velocity over a long step
+         * can land on inverted elements. */
+        im->u[k] = s->u[k];
         im->dc[k] = im->dof[k] >= 0 ? 0.0 : s->load_scale * m->dvalue[k] - s->u[k];
         im->target[k] = s->load_scale * m->load[k] + s->f_ext[k];
     }

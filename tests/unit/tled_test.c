@@ -400,6 +400,59 @@ static void boundary_conditions(void)
     pt_tetmesh_free(&mesh);
 }
 
+/* Implicit dynamic steps far above the explicit limit stay bounded and settle on the static
+ * solution; a rejected step leaves the state as it was. */
+static void implicit_steps_settle_on_static(void)
+{
+    pt_tetmesh mesh;
+    pt_tled_model m;
+    loaded_block(&mesh, &m, 50);
+    char err[256];
+    pt_implicit *im = pt_implicit_create(&m, err, sizeof err);
+    CHECK_MSG(im != NULL, "%s", err);
+    pt_tled_state st, dy;
+    CHECK(pt_tled_state_init(&m, &st) == 0);
+    CHECK(pt_tled_state_init(&m, &dy) == 0);
+    CHECK_MSG(pt_implicit_static(&m, im, &st, NULL, NULL, err, sizeof err) == 0, "%s", err);
+    double h = 200 * m.dt_stable, umax = 0;
+    for (int k = 0; k < 60; k++) {
+        CHECK_MSG(pt_implicit_step(&m, im, &dy, h, NULL, NULL, err, sizeof err) == 0, "%s", err);
+        for (int i = 0; i < 3 * m.nnode; i++) umax = fmax(umax, fabs(dy.u[i]));
+    }
+    double diff = 0, ref = 0;
+    for (int i = 0; i < 3 * m.nnode; i++) {
+        diff = fmax(diff, fabs(dy.u[i] - st.u[i]));
+        ref = fmax(ref, fabs(st.u[i]));
+    }
+    CHECK(ref > 1e-4);
+    CHECK_MSG(diff <= 1e-6 * ref, "implicit dynamics end %g from static (max %g)", diff, ref);
+    CHECK(umax < 3 * ref);
+    CHECK_EQ_INT(dy.steps, 60);
+    CHECK_REL(dy.time, 60 * h, 1e-12);
+    /* Bad input: a non-positive step, options out of range, another model's solver. */
+    double before = dy.u[3 * (m.nnode - 1) + 1];
+    CHECK(pt_implicit_step(&m, im, &dy, -1, NULL, NULL, err, sizeof err) != 0);
+    pt_implicit_opts o = pt_implicit_default_opts();
+    o.tol = 0;
+    CHECK(pt_implicit_static(&m, im, &dy, &o, NULL, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "tol") != NULL, "message: %s", err);
+    pt_tled_model other;
+    pt_tetmesh mesh2;
+    loaded_block(&mesh2, &other, 5);
+    CHECK(pt_implicit_static(&other, im, &dy, NULL, NULL, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "another model") != NULL, "message: %s", err);
+    CHECK_NEAR(dy.u[3 * (m.nnode - 1) + 1], before, 0);
+    CHECK_EQ_INT(dy.steps, 60);
+    pt_tled_model_free(&other);
+    pt_tetmesh_free(&mesh2);
+    pt_tled_state_free(&st);
+    pt_tled_state_free(&dy);
+    pt_implicit_free(im);
+    pt_tled_model_free(&m);
+    pt_tetmesh_free(&mesh);
+}
+
 CHECK_MAIN("tled", CASE(compile_precomputes), CASE(rejects_bad_input), CASE(rigid_motion_is_force_free),
            CASE(tangent_matches_finite_differences), CASE(threads_bit_identical), CASE(substeps_follow_critical_step),
-           CASE(inversion_rolls_back), CASE(mass_scaling_reports_factor), CASE(boundary_conditions))
+           CASE(inversion_rolls_back), CASE(mass_scaling_reports_factor), CASE(boundary_conditions),
+           CASE(implicit_steps_settle_on_static))
