@@ -205,8 +205,8 @@ static void tangent_matches_finite_differences(void)
     pt_tetmesh_free(&mesh);
 }
 
-/* A loaded, damped block fixed on one face. */
-static void loaded_block(pt_tetmesh *mesh, pt_tled_model *m, double load)
+/* A loaded, damped block fixed on one face; parallel: use a thread team however small. */
+static void loaded_block_par(pt_tetmesh *mesh, pt_tled_model *m, double load, int parallel)
 {
     *mesh = box(6, 3, 3, PTT_SPLIT5);
     int *fixed = malloc(sizeof(int) * mesh->nnode), nf = 0;
@@ -217,7 +217,7 @@ static void loaded_block(pt_tetmesh *mesh, pt_tled_model *m, double load)
         if (mesh->node[3 * n] == 1) loads[nl++] = (pt_tled_nodal_load){n, {0, -load, 0.3 * load}};
     }
     pt_tled_def def = pt_tled_default_def();
-    def.parallel_min_elems = 0;
+    if (parallel) def.parallel_min_elems = 0;
     def.damping = 20;
     def.fixed = fixed, def.nfixed = nf;
     def.loads = loads, def.nloads = nl;
@@ -227,11 +227,13 @@ static void loaded_block(pt_tetmesh *mesh, pt_tled_model *m, double load)
     free(loads);
 }
 
+static void loaded_block(pt_tetmesh *mesh, pt_tled_model *m, double load) { loaded_block_par(mesh, m, load, 0); }
+
 static void threads_bit_identical(void)
 {
     pt_tetmesh mesh;
     pt_tled_model m;
-    loaded_block(&mesh, &m, 50);
+    loaded_block_par(&mesh, &m, 50, 1);
     double *ref = malloc(sizeof(double) * 3 * m.nnode);
     int counts[3] = {1, 2, 4};
     int saved = omp_get_max_threads();
