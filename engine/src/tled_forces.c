@@ -140,8 +140,10 @@ void ptu_tled_elements(const pt_tled_model *m, const double *u, double *fe, int 
         mine += element_block(m, u, fe, e0, n);
     }
     /* An integer sum: the same in any order. */
+    if (mine) {
 #pragma omp atomic
-    *bad += mine;
+        *bad += mine;
+    }
 #pragma omp barrier
 }
 

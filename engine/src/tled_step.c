@@ -82,58 +82,68 @@ int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w
     /* The velocity (u - u_prev)/h is kept when the substep changes. */
     double rescale = s->h > 0 ? h / s->h : 1.0;
     double ls = s->load_scale;
-    for (int k = 0; k < nsub; k++) {
-        int bad = 0, blown = 0;
-        const int first = k == 0;
+    const double h0 = s->h, t0 = s->time;
+    const long steps0 = s->steps;
+    int bad = 0, blown = 0, fail_k = -1;
+    /* One team for all substeps. The counters only ever grow and are read after the barrier
+     * that completes their substep, and a failure ends every thread's loop at the same k. */
 #pragma omp parallel if (m->nelem >= m->parallel_min_elems)
-        {
-            ptu_tled_elements(m, s->u, w->fe, &bad);
-            if (!bad) {
-                int mine = 0;
+    for (int k = 0; k < nsub; k++) {
+        ptu_tled_elements(m, s->u, w->fe, &bad);
+        if (bad) {
+#pragma omp master
+            fail_k = k;
+            break;
+        }
+        const int first = k == 0;
+        int mine = 0;
 #pragma omp for schedule(static) nowait
-                for (int n = 0; n < m->nnode; n++) {
-                    double f[3];
-                    ptu_tled_gather(m, w->fe, n, f);
-                    double *u = s->u + 3 * n, *up = s->u_prev + 3 * n, *gu = w->good_u + 3 * n,
-                           *gp = w->good_u_prev + 3 * n, *fi = w->f_int + 3 * n;
-                    const double *r = m->load + 3 * n, *fx = s->f_ext + 3 * n, *dv = m->dvalue + 3 * n;
-                    double am = A * m->inv_mass[n];
-                    unsigned mask = m->dmask[n];
-                    for (int i = 0; i < 3; i++) {
-                        if (first) {
-                            gu[i] = u[i];
-                            gp[i] = up[i];
-                            up[i] = u[i] - (u[i] - up[i]) * rescale;
-                        }
-                        fi[i] = f[i];
-                        double un = am * (ls * r[i] + fx[i] - f[i]) + B * u[i] + C * up[i];
-                        if (mask & (1u << i)) un = ls * dv[i];
-                        mine += !isfinite(un);
-                        up[i] = u[i];
-                        u[i] = un;
-                    }
+        for (int n = 0; n < m->nnode; n++) {
+            double f[3];
+            ptu_tled_gather(m, w->fe, n, f);
+            double *u = s->u + 3 * n, *up = s->u_prev + 3 * n, *gu = w->good_u + 3 * n, *gp = w->good_u_prev + 3 * n,
+                   *fi = w->f_int + 3 * n;
+            const double *r = m->load + 3 * n, *fx = s->f_ext + 3 * n, *dv = m->dvalue + 3 * n;
+            double am = A * m->inv_mass[n];
+            unsigned mask = m->dmask[n];
+            for (int i = 0; i < 3; i++) {
+                if (first) {
+                    gu[i] = u[i];
+                    gp[i] = up[i];
+                    up[i] = u[i] - (u[i] - up[i]) * rescale;
                 }
-#pragma omp atomic
-                blown += mine;
+                fi[i] = f[i];
+                double un = am * (ls * r[i] + fx[i] - f[i]) + B * u[i] + C * up[i];
+                if (mask & (1u << i)) un = ls * dv[i];
+                mine += !isfinite(un);
+                up[i] = u[i];
+                u[i] = un;
             }
         }
-        /* On a bad first evaluation the good copy is still the previous advance's start. */
-        if (bad) {
-            restore(m, s, w);
-            return 1;
+        if (mine) {
+#pragma omp atomic
+            blown += mine;
         }
-        if (first) {
-            w->good_h = s->h;
-            w->good_time = s->time;
-            w->good_steps = s->steps;
-        }
+#pragma omp barrier
         if (blown) {
-            restore(m, s, w);
-            return 1;
+#pragma omp master
+            fail_k = k;
+            break;
         }
-        s->h = h;
-        s->time += h;
-        s->steps++;
     }
+    /* The good copy holds this advance's start once its first substep passed; after a bad first
+     * evaluation it still holds the previous advance's start. */
+    if (!(fail_k == 0 && bad)) {
+        w->good_h = h0;
+        w->good_time = t0;
+        w->good_steps = steps0;
+    }
+    if (fail_k >= 0) {
+        restore(m, s, w);
+        return 1;
+    }
+    s->h = h;
+    for (int k = 0; k < nsub; k++) s->time += h;
+    s->steps += nsub;
     return 0;
 }
