@@ -205,8 +205,8 @@ static void tangent_matches_finite_differences(void)
     pt_tetmesh_free(&mesh);
 }
 
-/* A loaded, damped block fixed on one face. */
-static void loaded_block(pt_tetmesh *mesh, pt_tled_model *m, double load)
+/* A loaded, damped block fixed on one face; parallel: use a thread team however small. */
+static void loaded_block_par(pt_tetmesh *mesh, pt_tled_model *m, double load, int parallel)
 {
     *mesh = box(6, 3, 3, PTT_SPLIT5);
     int *fixed = malloc(sizeof(int) * mesh->nnode), nf = 0;
@@ -217,6 +217,7 @@ static void loaded_block(pt_tetmesh *mesh, pt_tled_model *m, double load)
         if (mesh->node[3 * n] == 1) loads[nl++] = (pt_tled_nodal_load){n, {0, -load, 0.3 * load}};
     }
     pt_tled_def def = pt_tled_default_def();
+    if (parallel) def.parallel_min_elems = 0;
     def.damping = 20;
     def.fixed = fixed, def.nfixed = nf;
     def.loads = loads, def.nloads = nl;
@@ -226,11 +227,13 @@ static void loaded_block(pt_tetmesh *mesh, pt_tled_model *m, double load)
     free(loads);
 }
 
+static void loaded_block(pt_tetmesh *mesh, pt_tled_model *m, double load) { loaded_block_par(mesh, m, load, 0); }
+
 static void threads_bit_identical(void)
 {
     pt_tetmesh mesh;
     pt_tled_model m;
-    loaded_block(&mesh, &m, 50);
+    loaded_block_par(&mesh, &m, 50, 1);
     double *ref = malloc(sizeof(double) * 3 * m.nnode);
     int counts[3] = {1, 2, 4};
     int saved = omp_get_max_threads();
@@ -350,8 +353,8 @@ static void boundary_conditions(void)
 {
     pt_tetmesh mesh = box(4, 2, 2, PTT_SPLIT5);
     /* The x = 0 face as a surface a little outside the mesh: nodes within 1 mm of it are fixed. */
-    pt_trimesh wall;
-    CHECK(pt_trimesh_alloc(&wall, 4, 2) == 0);
+    pt_surfmesh wall;
+    CHECK(pt_surfmesh_alloc(&wall, 4, 2) == 0);
     double v[12] = {-0.0005, -1, -1, -0.0005, 2, -1, -0.0005, 2, 2, -0.0005, -1, 2};
     int t[6] = {0, 1, 2, 0, 2, 3};
     memcpy(wall.vert, v, sizeof v);
@@ -395,10 +398,63 @@ static void boundary_conditions(void)
     wall.tri[1] = 7;
     CHECK(pt_tled_compile(&mesh, &def, &m, err, sizeof err) != 0);
     CHECK_MSG(strstr(err, "fixed surface triangle 0") != NULL, "message: %s", err);
-    pt_trimesh_free(&wall);
+    pt_surfmesh_free(&wall);
+    pt_tetmesh_free(&mesh);
+}
+
+/* Implicit dynamic steps far above the explicit limit stay bounded and settle on the static
+ * solution; a rejected step leaves the state as it was. */
+static void implicit_steps_settle_on_static(void)
+{
+    pt_tetmesh mesh;
+    pt_tled_model m;
+    loaded_block(&mesh, &m, 50);
+    char err[256];
+    pt_implicit *im = pt_implicit_create(&m, err, sizeof err);
+    CHECK_MSG(im != NULL, "%s", err);
+    pt_tled_state st, dy;
+    CHECK(pt_tled_state_init(&m, &st) == 0);
+    CHECK(pt_tled_state_init(&m, &dy) == 0);
+    CHECK_MSG(pt_implicit_static(&m, im, &st, NULL, NULL, err, sizeof err) == 0, "%s", err);
+    double h = 200 * m.dt_stable, umax = 0;
+    for (int k = 0; k < 60; k++) {
+        CHECK_MSG(pt_implicit_step(&m, im, &dy, h, NULL, NULL, err, sizeof err) == 0, "%s", err);
+        for (int i = 0; i < 3 * m.nnode; i++) umax = fmax(umax, fabs(dy.u[i]));
+    }
+    double diff = 0, ref = 0;
+    for (int i = 0; i < 3 * m.nnode; i++) {
+        diff = fmax(diff, fabs(dy.u[i] - st.u[i]));
+        ref = fmax(ref, fabs(st.u[i]));
+    }
+    CHECK(ref > 1e-4);
+    CHECK_MSG(diff <= 1e-6 * ref, "implicit dynamics end %g from static (max %g)", diff, ref);
+    CHECK(umax < 3 * ref);
+    CHECK_EQ_INT(dy.steps, 60);
+    CHECK_REL(dy.time, 60 * h, 1e-12);
+    /* Bad input: a non-positive step, options out of range, another model's solver. */
+    double before = dy.u[3 * (m.nnode - 1) + 1];
+    CHECK(pt_implicit_step(&m, im, &dy, -1, NULL, NULL, err, sizeof err) != 0);
+    pt_implicit_opts o = pt_implicit_default_opts();
+    o.tol = 0;
+    CHECK(pt_implicit_static(&m, im, &dy, &o, NULL, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "tol") != NULL, "message: %s", err);
+    pt_tled_model other;
+    pt_tetmesh mesh2;
+    loaded_block(&mesh2, &other, 5);
+    CHECK(pt_implicit_static(&other, im, &dy, NULL, NULL, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "another model") != NULL, "message: %s", err);
+    CHECK_NEAR(dy.u[3 * (m.nnode - 1) + 1], before, 0);
+    CHECK_EQ_INT(dy.steps, 60);
+    pt_tled_model_free(&other);
+    pt_tetmesh_free(&mesh2);
+    pt_tled_state_free(&st);
+    pt_tled_state_free(&dy);
+    pt_implicit_free(im);
+    pt_tled_model_free(&m);
     pt_tetmesh_free(&mesh);
 }
 
 CHECK_MAIN("tled", CASE(compile_precomputes), CASE(rejects_bad_input), CASE(rigid_motion_is_force_free),
            CASE(tangent_matches_finite_differences), CASE(threads_bit_identical), CASE(substeps_follow_critical_step),
-           CASE(inversion_rolls_back), CASE(mass_scaling_reports_factor), CASE(boundary_conditions))
+           CASE(inversion_rolls_back), CASE(mass_scaling_reports_factor), CASE(boundary_conditions),
+           CASE(implicit_steps_settle_on_static))
