@@ -187,26 +187,57 @@ static int tri_overlaps(const pt_trimesh *m, int t, const double lo[3], const do
     return 1;
 }
 
-int ptu_bvh_query(const pt_bvh *b, const pt_trimesh *m, const double lo[3], const double hi[3], int *out, int cap)
+static double box_dist2(const pt_bvh_node *n, const double p[3]);
+
+/* Node test of both queries: the box, and the sphere when radius is finite. */
+static int node_hit(const pt_bvh_node *n, const double lo[3], const double hi[3], const double *c, double r2)
+{
+    return overlaps(n, lo, hi) && (!c || box_dist2(n, c) <= r2);
+}
+
+static int tri_near(const pt_trimesh *m, int t, const double *c, double r2)
+{
+    int f;
+    const int *v = m->tri + 3 * t;
+    pt_vec3 p = ptu_v3_load(c);
+    pt_vec3 q = ptu_closest_on_triangle(p, ptu_v3_load(m->vert + 3 * v[0]), ptu_v3_load(m->vert + 3 * v[1]),
+                                        ptu_v3_load(m->vert + 3 * v[2]), &f);
+    pt_vec3 d = ptu_v3_sub(q, p);
+    return ptu_v3_dot(d, d) <= r2;
+}
+
+static int query(const pt_bvh *b, const pt_trimesh *m, const double lo[3], const double hi[3], const double *c,
+                 double r2, int *out, int cap)
 {
     int stack[PT_BVH_MAX_DEPTH * 2], sp = 0, found = 0;
-    if (b->nnode == 0 || !overlaps(&b->node[0], lo, hi)) return 0;
+    if (b->nnode == 0 || !node_hit(&b->node[0], lo, hi, c, r2)) return 0;
     stack[sp++] = 0;
     while (sp) {
         const pt_bvh_node *n = &b->node[stack[--sp]];
         if (n->count) {
             for (int i = n->first; i < n->first + n->count; i++) {
-                if (!tri_overlaps(m, b->prim[i], lo, hi)) continue;
+                if (!tri_overlaps(m, b->prim[i], lo, hi) || (c && !tri_near(m, b->prim[i], c, r2))) continue;
                 if (found < cap) out[found] = b->prim[i];
                 found++;
             }
             continue;
         }
         /* Right child first on the stack so that left subtrees come out first. */
-        if (overlaps(&b->node[n->first + 1], lo, hi)) stack[sp++] = n->first + 1;
-        if (overlaps(&b->node[n->first], lo, hi)) stack[sp++] = n->first;
+        if (node_hit(&b->node[n->first + 1], lo, hi, c, r2)) stack[sp++] = n->first + 1;
+        if (node_hit(&b->node[n->first], lo, hi, c, r2)) stack[sp++] = n->first;
     }
     return found;
+}
+
+int ptu_bvh_query(const pt_bvh *b, const pt_trimesh *m, const double lo[3], const double hi[3], int *out, int cap)
+{
+    return query(b, m, lo, hi, NULL, 0, out, cap);
+}
+
+int ptu_bvh_query_bounded(const pt_bvh *b, const pt_trimesh *m, const double lo[3], const double hi[3],
+                          const double center[3], double radius, int *out, int cap)
+{
+    return query(b, m, lo, hi, center, radius * radius, out, cap);
 }
 
 /* Ericson, Real-Time Collision Detection, 5.1.5, with the Voronoi region reported. */

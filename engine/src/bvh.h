@@ -41,6 +41,11 @@ void ptu_bvh_free(pt_bvh *b);
  * cap indices into out and returns how many overlap in all (more than cap: out is truncated). */
 int ptu_bvh_query(const pt_bvh *b, const pt_trimesh *m, const double lo[3], const double hi[3], int *out, int cap);
 
+/* The same, keeping only what also comes within radius of center: the box [lo, hi] and a
+ * sphere that both bound a body prune more than either alone. */
+int ptu_bvh_query_bounded(const pt_bvh *b, const pt_trimesh *m, const double lo[3], const double hi[3],
+                          const double center[3], double radius, int *out, int cap);
+
 /* Closest point on the mesh to p within max_dist (m); fills *out, returns out->tri. */
 int ptu_bvh_closest(const pt_bvh *b, const pt_trimesh *m, const double p[3], double max_dist, pt_closest *out);
 

@@ -98,7 +98,8 @@ int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const 
     double lo[3], hi[3];
     int trunc = 0, nout = 0;
     ptu_convex_aabb(c, lo, hi);
-    int ncand = ptu_bvh_query(b, m, lo, hi, cand, cand_cap);
+    double o[3] = {c->pos.x, c->pos.y, c->pos.z};
+    int ncand = ptu_bvh_query_bounded(b, m, lo, hi, o, ptu_convex_bound_radius(c->shape) + c->margin, cand, cand_cap);
     if (ncand > cand_cap) trunc = 1, ncand = cand_cap;
     ccd_t ccd;
     CCD_INIT(&ccd);
@@ -108,13 +109,11 @@ int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const 
     ccd.center2 = ptu_convex_ccd_center;
     ccd.max_iterations = 100;
     /* Depths of interest are fractions of a millimetre; libccd's default tolerance is 0.1 mm. */
-    ccd.mpr_tolerance = 1e-9;
+    ccd.mpr_tolerance = 1e-7;
     ccd_vec3_t center;
     ptu_convex_ccd_center(c, &center);
     pt_vec3 cc = {center.v[0], center.v[1], center.v[2]};
     int corners = ptu_convex_ncorner(c->shape) > 0;
-    double bound = ptu_convex_bound_radius(c->shape) + c->margin;
-    pt_vec3 origin = c->pos;
     for (int i = 0; i < ncand; i++) {
         int ti = cand[i];
         const int *vi = m->tri + 3 * ti;
@@ -122,26 +121,25 @@ int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const 
         for (int k = 0; k < 3; k++) t.v[k] = ptu_v3_load(m->vert + 3 * vi[k]);
         pt_vec3 nf = ptu_v3_load(m->tri_normal + 3 * ti);
         if (ptu_v3_dot(nf, ptu_v3_sub(cc, t.v[0])) <= 0) continue;
-        /* Cheap rejections before MPR: the body wholly in front of the plane, or farther from
-         * the triangle than its bounding sphere reaches. */
+        /* Cheap rejections before MPR: the body wholly in front of the plane, or clear of the
+         * triangle by the shape's own test. */
         pt_vec3 s = ptu_convex_support(c, ptu_v3_neg(nf));
         double df = ptu_v3_dot(nf, ptu_v3_sub(t.v[0], s));
         if (df <= 0) continue;
-        int fo;
-        pt_vec3 near = ptu_closest_on_triangle(origin, t.v[0], t.v[1], t.v[2], &fo);
-        if (ptu_v3_norm(ptu_v3_sub(near, origin)) > bound) continue;
+        if (ptu_convex_misses_triangle(c, t.v[0], t.v[1], t.v[2])) continue;
         if (corners && corner_contacts(c, &t, nf, ti, out, &nout, cap, &trunc) > 0) continue;
-        /* Casting MPR's ray from the triangle's point nearest the body's centre makes it find the
-         * face normal over the face and the true edge or vertex normal beside it. */
+        /* The deepest point below the plane lies over the triangle: a face contact, exact. */
+        if (inside_triangle(ptu_v3_madd(s, nf, df), &t, nf)) {
+            push(out, &nout, cap, &trunc, c->margin, ptu_v3_madd(s, nf, 0.5 * df), nf, df, ti, PT_FEATURE_FACE, 1, nf);
+            continue;
+        }
+        /* Beside it, MPR decides. Casting its ray from the triangle's point nearest the body's
+         * centre makes it find the true edge or vertex normal. */
         int fc;
         t.center = ptu_closest_on_triangle(cc, t.v[0], t.v[1], t.v[2], &fc);
         ccd_real_t depth;
         ccd_vec3_t dir, pos;
         if (ccdMPRPenetration(&t, c, &ccd, &depth, &dir, &pos) != 0) continue;
-        if (inside_triangle(ptu_v3_madd(s, nf, df), &t, nf)) {
-            push(out, &nout, cap, &trunc, c->margin, ptu_v3_madd(s, nf, 0.5 * df), nf, df, ti, PT_FEATURE_FACE, 1, nf);
-            continue;
-        }
         pt_vec3 nm = ptu_v3_normalize(ptu_v3(dir.v[0], dir.v[1], dir.v[2]));
         if (!(depth > 0) || ptu_v3_dot(nm, nf) <= 0) continue;
         /* The deepest point lies beside the triangle: the contact is on the edge or vertex

@@ -138,6 +138,84 @@ double ptu_convex_min_radius(const pt_convex *s)
     return 0;
 }
 
+/* Closest point of triangle abc to the origin (a local copy of Ericson's, distance only). */
+static double origin_to_triangle2(pt_vec3 a, pt_vec3 b, pt_vec3 c)
+{
+    pt_vec3 ab = ptu_v3_sub(b, a), ac = ptu_v3_sub(c, a), ap = ptu_v3_neg(a);
+    double d1 = ptu_v3_dot(ab, ap), d2 = ptu_v3_dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return ptu_v3_dot(a, a);
+    pt_vec3 bp = ptu_v3_neg(b);
+    double d3 = ptu_v3_dot(ab, bp), d4 = ptu_v3_dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return ptu_v3_dot(b, b);
+    double vc = d1 * d4 - d3 * d2;
+    pt_vec3 q;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+        q = ptu_v3_madd(a, ab, d1 / (d1 - d3));
+        return ptu_v3_dot(q, q);
+    }
+    pt_vec3 cp = ptu_v3_neg(c);
+    double d5 = ptu_v3_dot(ab, cp), d6 = ptu_v3_dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return ptu_v3_dot(c, c);
+    double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+        q = ptu_v3_madd(a, ac, d2 / (d2 - d6));
+        return ptu_v3_dot(q, q);
+    }
+    double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+        q = ptu_v3_madd(b, ptu_v3_sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6)));
+        return ptu_v3_dot(q, q);
+    }
+    double den = 1.0 / (va + vb + vc);
+    q = ptu_v3_add(a, ptu_v3_add(ptu_v3_scale(ab, vb * den), ptu_v3_scale(ac, vc * den)));
+    return ptu_v3_dot(q, q);
+}
+
+static pt_vec3 to_unit(const pt_convex_pose *c, pt_vec3 p, const double *r)
+{
+    pt_vec3 l = ptu_q_unrotate(c->quat, ptu_v3_sub(p, c->pos));
+    return ptu_v3(l.x / r[0], l.y / r[1], l.z / r[2]);
+}
+
+int ptu_convex_misses_triangle(const pt_convex_pose *c, pt_vec3 a, pt_vec3 b, pt_vec3 cc)
+{
+    const pt_convex *s = c->shape;
+    if (s->type == PTT_CONVEX_SPHERE || s->type == PTT_CONVEX_ELLIPSOID) {
+        const double *z = s->size;
+        double r[3] = {z[0], s->type == PTT_CONVEX_SPHERE ? z[0] : z[1], s->type == PTT_CONVEX_SPHERE ? z[0] : z[2]};
+        /* Growing by the margin is bounded by growing each semi-axis by it. */
+        for (int k = 0; k < 3; k++) r[k] += c->margin;
+        return origin_to_triangle2(to_unit(c, a, r), to_unit(c, b, r), to_unit(c, cc, r)) > 1.0;
+    }
+    double R = ptu_convex_bound_radius(s) + c->margin;
+    return origin_to_triangle2(ptu_v3_sub(a, c->pos), ptu_v3_sub(b, c->pos), ptu_v3_sub(cc, c->pos)) > R * R;
+}
+
+int ptu_convex_may_contain(const pt_convex_pose *c, pt_vec3 p)
+{
+    const pt_convex *s = c->shape;
+    const double *z = s->size;
+    pt_vec3 l = ptu_q_unrotate(c->quat, ptu_v3_sub(p, c->pos));
+    switch (s->type) {
+    case PTT_CONVEX_SPHERE: return ptu_v3_dot(l, l) < z[0] * z[0];
+    case PTT_CONVEX_ELLIPSOID: {
+        double u = l.x / z[0], v = l.y / z[1], w = l.z / z[2];
+        return u * u + v * v + w * w < 1;
+    }
+    case PTT_CONVEX_BOX: return fabs(l.x) < z[0] && fabs(l.y) < z[1] && fabs(l.z) < z[2];
+    case PTT_CONVEX_CAPSULE: {
+        double y = fmax(-z[1], fmin(z[1], l.y));
+        return l.x * l.x + (l.y - y) * (l.y - y) + l.z * l.z < z[0] * z[0];
+    }
+    case PTT_CONVEX_CYLINDER: return fabs(l.y) < z[1] && l.x * l.x + l.z * l.z < z[0] * z[0];
+    case PTT_CONVEX_HULL: {
+        double R = ptu_convex_bound_radius(s);
+        return ptu_v3_dot(l, l) < R * R;
+    }
+    }
+    return 1;
+}
+
 double ptu_convex_bound_radius(const pt_convex *s)
 {
     const double *z = s->size;

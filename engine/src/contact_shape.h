@@ -43,6 +43,13 @@ pt_vec3 ptu_convex_support(const pt_convex_pose *c, pt_vec3 d);
 void ptu_convex_aabb(const pt_convex_pose *c, double lo[3], double hi[3]);
 /* A length that sets the scale of contact clustering: the smallest half-size of the shape (m). */
 double ptu_convex_min_radius(const pt_convex *s);
+/* 1 when the shape (no margin) certainly does not touch triangle abc (placed frame): exact for
+ * spheres and ellipsoids (an affine map makes them the unit ball and keeps the triangle a
+ * triangle), the bounding sphere for the rest. */
+int ptu_convex_misses_triangle(const pt_convex_pose *c, pt_vec3 a, pt_vec3 b, pt_vec3 cc);
+/* 1 when point p (placed frame) lies inside the shape (no margin); exact for every shape but
+ * the hull, for which it answers 1 inside its bounding sphere. */
+int ptu_convex_may_contain(const pt_convex_pose *c, pt_vec3 p);
 /* Radius of a sphere about the body origin that holds the shape (m). */
 double ptu_convex_bound_radius(const pt_convex *s);
 /* Shapes that rest on several points at once: a box or hull on its corners, a capsule on its two

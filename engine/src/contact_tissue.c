@@ -17,14 +17,17 @@ static void point_center(const void *obj, ccd_vec3_t *out)
 }
 
 /* Outward unit normal and depth (m) of a point inside the body; 0 when it is outside. */
+/* reach: no point inside the mesh lies farther from its surface (half the smallest extent of its
+ * box: along that axis one of the two directions leaves the mesh within it). */
 static int inside(const pt_tissue_body *b, const ccd_t *ccd, const pt_convex_pose *cp, const double lo[3],
-                  const double hi[3], pt_vec3 x, pt_vec3 *n, double *depth)
+                  const double hi[3], double reach, pt_vec3 x, pt_vec3 *n, double *depth)
 {
     for (int k = 0; k < 3; k++) {
         double v = k == 0 ? x.x : k == 1 ? x.y : x.z;
         if (v < lo[k] || v > hi[k]) return 0;
     }
     if (b->convex) {
+        if (!ptu_convex_may_contain(cp, x)) return 0;
         point_obj o = {x};
         ccd_real_t dep;
         ccd_vec3_t dir, pos;
@@ -36,8 +39,9 @@ static int inside(const pt_tissue_body *b, const ccd_t *ccd, const pt_convex_pos
     /* The mesh in its own frame: closest point, and the side from its feature's pseudonormal. */
     pt_vec3 l = ptu_q_unrotate(b->quat, ptu_v3_sub(x, b->pos));
     double q[3] = {l.x, l.y, l.z};
+    if (b->sdf && ptu_sdf_lower_bound(b->sdf, q) > 0) return 0;
     pt_closest c;
-    if (ptu_bvh_closest(b->bvh, b->mesh, q, INFINITY, &c) < 0) return 0;
+    if (ptu_bvh_closest(b->bvh, b->mesh, q, reach, &c) < 0) return 0;
     pt_vec3 cl = ptu_v3_load(c.point), nn = ptu_v3_load(c.normal);
     if (ptu_v3_dot(ptu_v3_sub(l, cl), nn) >= 0 || !(c.dist > 0)) return 0;
     *n = ptu_q_rotate(b->quat, ptu_v3_normalize(ptu_v3_sub(cl, l)));
@@ -56,14 +60,15 @@ int ptu_tissue_project(const pt_tissue_contact_params *p, const pt_tissue_body *
     ccd.support2 = point_support;
     ccd.center2 = point_center;
     ccd.max_iterations = 100;
-    ccd.mpr_tolerance = 1e-9;
+    ccd.mpr_tolerance = 1e-7;
     pt_convex_pose cp = {b->convex, b->pos, b->quat, 0};
-    double lo[3], hi[3];
+    double lo[3], hi[3], reach = 0;
     if (b->convex) {
         ptu_convex_aabb(&cp, lo, hi);
     } else {
         /* World box of the mesh's root box: its eight corners placed by the pose. */
         const pt_bvh_node *r = &b->bvh->node[0];
+        reach = 0.5 * fmin(r->hi[0] - r->lo[0], fmin(r->hi[1] - r->lo[1], r->hi[2] - r->lo[2])) * (1 + 1e-9);
         for (int k = 0; k < 3; k++) lo[k] = INFINITY, hi[k] = -INFINITY;
         for (int c = 0; c < 8; c++) {
             pt_vec3 v = ptu_v3(c & 1 ? r->hi[0] : r->lo[0], c & 2 ? r->hi[1] : r->lo[1], c & 4 ? r->hi[2] : r->lo[2]);
@@ -79,7 +84,7 @@ int ptu_tissue_project(const pt_tissue_contact_params *p, const pt_tissue_body *
         if (fixed && fixed[i]) continue;
         pt_vec3 xi = ptu_v3_load(x + 3 * i), n;
         double depth;
-        if (!inside(b, &ccd, &cp, lo, hi, xi, &n, &depth)) continue;
+        if (!inside(b, &ccd, &cp, lo, hi, reach, xi, &n, &depth)) continue;
         pt_vec3 xs = ptu_v3_madd(xi, n, depth);
         /* Slip over the surface during the step, relative to the surface's own motion. */
         pt_vec3 surf = ptu_v3_add(mb->vel, ptu_v3_cross(mb->angvel, ptu_v3_sub(xs, mb->pos)));

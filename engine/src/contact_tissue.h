@@ -8,17 +8,21 @@
 #define PARTUS_CONTACT_TISSUE_H
 
 #include "contact_force.h"
+#include "trimesh_sdf.h"
 
 typedef struct {
     double friction; /* Coulomb coefficient between tissue and body, dimensionless */
 } pt_tissue_contact_params;
 
-/* The body as tissue sees it: a convex shape, or (convex NULL) a closed mesh with its tree, placed
- * by the pose of its frame; motion gives the surface velocity and the point torques are about. */
+/* The body as tissue sees it: a convex shape, or (convex NULL) a closed mesh with its tree and
+ * optionally its distance field (which lets nodes clear of the surface skip the closest-point
+ * search), placed by the pose of its frame; motion gives the surface velocity and the point
+ * torques are about. */
 typedef struct {
     const pt_convex *convex;
     const pt_trimesh *mesh;
     const pt_bvh *bvh;
+    const pt_sdf *sdf;
     pt_vec3 pos;
     pt_quat quat;
     pt_contact_body motion;

@@ -47,6 +47,17 @@ static void query_matches_brute_force(void)
         CHECK_EQ_INT(n, nw);
         qsort(got, (size_t)n, sizeof(int), cmp_int);
         CHECK(n != nw || memcmp(got, want, (size_t)n * sizeof(int)) == 0);
+        /* With a bounding sphere as well: those of the box that also come within its radius. */
+        double ctr[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])}, rad = 0.6 * (hi[0] - lo[0]);
+        int nb = ptu_bvh_query_bounded(&b, &m, lo, hi, ctr, rad, got, m.ntri), nwb = 0;
+        for (int i = 0; i < nw; i++) {
+            int f;
+            const int *v = m.tri + 3 * want[i];
+            pt_vec3 q = ptu_closest_on_triangle(ptu_v3_load(ctr), ptu_v3_load(m.vert + 3 * v[0]),
+                                                ptu_v3_load(m.vert + 3 * v[1]), ptu_v3_load(m.vert + 3 * v[2]), &f);
+            nwb += ptu_v3_norm(ptu_v3_sub(q, ptu_v3_load(ctr))) <= rad;
+        }
+        CHECK_EQ_INT(nb, nwb);
         /* A short buffer still reports the full count and fills what fits. */
         int few[3];
         CHECK_EQ_INT(ptu_bvh_query(&b, &m, lo, hi, few, 3), nw);

@@ -33,7 +33,7 @@ static void sphere_pushes_nodes_to_its_surface(void)
     double r = 0.02, dt = 1e-3;
     pt_convex s = {.type = PTT_CONVEX_SPHERE, .size = {r}};
     pt_vec3 c = {0.0007, r - 0.003, -0.0004}; /* 3 mm into the sheet */
-    pt_tissue_body b = {&s, NULL, NULL, c, ptu_q_identity(), {c, {0, 0, 0}, {0, 0, 0}}};
+    pt_tissue_body b = {&s, NULL, NULL, NULL, c, ptu_q_identity(), {c, {0, 0, 0}, {0, 0, 0}}};
     pt_tissue_contact_params p = {0};
     pt_wrench w = {{0, 0, 0}, {0, 0, 0}};
     int n = ptu_tissue_project(&p, &b, NN, x, xp, mass, fixed, dt, &w);
@@ -62,7 +62,7 @@ static void friction_sticks_and_slips(void)
     for (int t = 0; t < 2; t++) {
         pt_convex s = {.type = PTT_CONVEX_BOX, .size = {0.05, 0.05, 0.05}};
         pt_vec3 c = {0, 0.05 - 0.001, 0};
-        pt_tissue_body b = {&s, NULL, NULL, c, ptu_q_identity(), {c, {0, 0, 0}, {0, 0, 0}}};
+        pt_tissue_body b = {&s, NULL, NULL, NULL, c, ptu_q_identity(), {c, {0, 0, 0}, {0, 0, 0}}};
         double xn[3] = {0.01, 0, 0.02}, xo[3] = {0.01 - 0.0002, 0, 0.02}, m1 = 1e-3;
         pt_tissue_contact_params p = {mus[t]};
         pt_wrench w = {{0, 0, 0}, {0, 0, 0}};
@@ -76,7 +76,7 @@ static void friction_sticks_and_slips(void)
     /* A surface moving with the node is no slip at all: nothing to undo. */
     pt_convex s = {.type = PTT_CONVEX_BOX, .size = {0.05, 0.05, 0.05}};
     pt_vec3 c = {0, 0.05 - 0.001, 0};
-    pt_tissue_body b = {&s, NULL, NULL, c, ptu_q_identity(), {c, {0.2, 0, 0}, {0, 0, 0}}};
+    pt_tissue_body b = {&s, NULL, NULL, NULL, c, ptu_q_identity(), {c, {0.2, 0, 0}, {0, 0, 0}}};
     double xn[3] = {0.01, 0, 0.02}, xo[3] = {0.01 - 0.0002, 0, 0.02}, m1 = 1e-3;
     pt_tissue_contact_params p = {0.5};
     pt_wrench w = {{0, 0, 0}, {0, 0, 0}};
@@ -100,8 +100,8 @@ static void mesh_body_matches_convex(void)
     sheet();
     double xm[3 * NN];
     memcpy(xm, x, sizeof x);
-    pt_tissue_body bc = {&e, NULL, NULL, c, q, {c, {0, 0, 0}, {0, 0, 0}}};
-    pt_tissue_body bm = {NULL, &m, &t, c, q, {c, {0, 0, 0}, {0, 0, 0}}};
+    pt_tissue_body bc = {&e, NULL, NULL, NULL, c, q, {c, {0, 0, 0}, {0, 0, 0}}};
+    pt_tissue_body bm = {NULL, &m, &t, NULL, c, q, {c, {0, 0, 0}, {0, 0, 0}}};
     pt_wrench wc = {{0, 0, 0}, {0, 0, 0}}, wm = {{0, 0, 0}, {0, 0, 0}};
     int nc = ptu_tissue_project(&p, &bc, NN, x, xp, mass, fixed, 1e-3, &wc);
     int nm = ptu_tissue_project(&p, &bm, NN, xm, xp, mass, fixed, 1e-3, &wm);
@@ -112,9 +112,55 @@ static void mesh_body_matches_convex(void)
     for (int k = 0; k < NN; k++) worst = fmax(worst, ptu_v3_norm(ptu_v3_sub(ptu_v3_load(x + 3 * k), ptu_v3_load(xm + 3 * k))));
     CHECK_MSG(worst < 4 * sag, "largest difference %g m, sag %g m", worst, sag);
     CHECK_REL(wm.force.y, wc.force.y, 0.1);
+    /* With the distance field as a filter the result is the same, node for node. */
+    pt_sdf sdf;
+    CHECK_EQ_INT(ptu_sdf_build(&sdf, &m, &t, 0.004, NULL, 0), 0);
+    double xs[3 * NN];
+    sheet();
+    memcpy(xs, x, sizeof x);
+    pt_tissue_body bs = bm;
+    bs.sdf = &sdf;
+    pt_wrench ws = {{0, 0, 0}, {0, 0, 0}};
+    CHECK_EQ_INT(ptu_tissue_project(&p, &bs, NN, xs, xp, mass, fixed, 1e-3, &ws), nm);
+    CHECK(memcmp(xs, xm, sizeof xs) == 0);
+    ptu_sdf_free(&sdf);
+    ptu_bvh_free(&t);
+    ptu_trimesh_free(&m);
+}
+
+/* The distance field against the analytic one of a sphere, and its lower bound below the truth. */
+static void distance_field_of_sphere(void)
+{
+    double r = 0.05;
+    pt_trimesh m;
+    pt_bvh t;
+    pt_sdf s;
+    CHECK_EQ_INT(ptu_trimesh_ellipsoid(&m, r, r, r, 64, 32), 0);
+    CHECK_EQ_INT(ptu_bvh_build(&t, &m, NULL, 0), 0);
+    CHECK_EQ_INT(ptu_sdf_build(&s, &m, &t, 0.005, NULL, 0), 0);
+    double sag = r * (1 - cos(PT_PI / 32));
+    unsigned seed = 5;
+    for (int i = 0; i < 500; i++) {
+        double p[3];
+        for (int k = 0; k < 3; k++) {
+            seed = seed * 1664525u + 1013904223u;
+            p[k] = 0.055 * ((seed >> 8) / 8388608.0 - 1); /* inside the grid: bounds + 2 h */
+        }
+        double exact = ptu_v3_norm(ptu_v3_load(p)) - r;
+        /* trilinear error ~ h^2 / (8 R) near a sphere of radius R, plus the tessellation */
+        CHECK_NEAR(ptu_sdf_sample(&s, p), exact, sag + 0.005 * 0.005 / (8 * 0.02) + 1e-4);
+        CHECK(ptu_sdf_lower_bound(&s, p) <= exact + sag);
+    }
+    double far[3] = {1, 0, 0};
+    CHECK(isinf(ptu_sdf_sample(&s, far)) && isinf(ptu_sdf_lower_bound(&s, far)));
+    char err[128];
+    pt_sdf bad;
+    CHECK(ptu_sdf_build(&bad, &m, &t, 1e-5, err, sizeof err) < 0);
+    CHECK_MSG(strstr(err, "grid points"), "error: %s", err);
+    ptu_sdf_free(&s);
     ptu_bvh_free(&t);
     ptu_trimesh_free(&m);
 }
 
 CHECK_MAIN("contact_tissue", CASE(sphere_pushes_nodes_to_its_surface), CASE(friction_sticks_and_slips),
-           CASE(mesh_body_matches_convex))
+           CASE(mesh_body_matches_convex), CASE(distance_field_of_sphere))
