@@ -10,7 +10,7 @@
 #include <string.h>
 
 static const char *const top_keys[] = {"name", "description", "time_step_s", "duration_s",
-                                       "gravity", "bodies", "neck", "loads", "contact", NULL};
+                                       "gravity", "bodies", "neck", "loads", "labour", "contact", NULL};
 static const char *const body_keys[] = {"name", "mass_kg", "inertia_kg_m2", "linear_damping_ns_per_m",
                                         "rotational_damping_nms_per_deg", "position_m", "orientation",
                                         "com_m", "velocity_m_per_s", "angular_velocity_deg_per_s",
@@ -104,7 +104,11 @@ static void read_shape(json_t *s, const char *path, spec_body *b, spec_errors *e
     spec_path_key(p, sizeof p, path, "type");
     if (b->shape == PT_SHAPE_NONE)
         spec_errorf(e, p, "'%s' is not a shape; use sphere, ellipsoid, box, capsule or cylinder", type);
-    spec_vec3(s, "size_m", path, "m", 1e-4, 2.0, NULL, 1, b->size, e);
+    if (spec_vec3(s, "size_m", path, "m", 0, 2.0, NULL, 1, b->size, e) == 1 && !(b->size[0] > 0)) {
+        char ps[256];
+        spec_path_key(ps, sizeof ps, path, "size_m");
+        spec_errorf(e, ps, "the first size (radius or half-extent x) must be more than 0 m");
+    }
 }
 
 static void read_body(json_t *o, const char *path, spec_body *b, spec_errors *e)
@@ -115,7 +119,8 @@ static void read_body(json_t *o, const char *path, spec_body *b, spec_errors *e)
     spec_string(o, "name", path, "", 1, b->name, sizeof b->name, e);
     spec_number(o, "mass_kg", path, "kg", 1e-3, 1e3, 1.0, 1, &b->mass, e);
     static const double zero[3] = {0, 0, 0};
-    b->inertia_given = spec_vec3(o, "inertia_kg_m2", path, "kg m^2", 1e-9, 1e3, zero, 0, b->inertia, e) == 1;
+    int inertia = spec_vec3(o, "inertia_kg_m2", path, "kg m^2", 1e-9, 1e3, zero, 0, b->inertia, e);
+    b->inertia_given = inertia != 0; /* given, or given wrongly (already reported) */
     spec_number(o, "linear_damping_ns_per_m", path, "N s/m", 0, 1e6, 0, 0, &b->lin_damp, e);
     double rd;
     spec_number(o, "rotational_damping_nms_per_deg", path, "N m s/deg", 0, 1e4, 0, 0, &rd, e);
@@ -209,6 +214,12 @@ static void read_top(json_t *root, pt_spec *s, spec_errors *e)
     if (neck) {
         s->has_neck = 1;
         spec_read_neck(neck, s->data_dir, s, e);
+    }
+
+    json_t *labour = json_object_get(root, "labour");
+    if (labour) {
+        s->has_labour = 1;
+        spec_read_labour(labour, s, e);
     }
 
     json_t *loads = json_object_get(root, "loads");

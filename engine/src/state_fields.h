@@ -5,6 +5,7 @@
 #define PARTUS_STATE_FIELDS_H
 
 #include "partus/data.h"
+#include "labour_track.h"
 #include "contact_model.h"
 
 /* integration state and inputs: hashed, snapshotted, rolled back */
@@ -23,6 +24,8 @@
     X(double, applied_point, 3 * PT_MAX_APPLIED)    \
     X(double, applied_force, 3 * PT_MAX_APPLIED)    \
     X(double, applied_left, PT_MAX_APPLIED)         \
+    X(double, event_time, PT_LABOUR_NEVENT)         \
+    X(double, labour_track, PT_LABOUR_NTRACK)       \
     X(double, contact_state, contact_state_len(m))
 
 /* derived by pt_step: recomputable, not part of the state */
@@ -33,6 +36,7 @@
     X(double, bushing_torque, 3 * m->nbushing)      \
     X(double, bushing_force, 3 * m->nbushing)       \
     X(double, bushing_stretch, 3 * m->nbushing)     \
+    X(double, labour_out, 4)                        \
     X(double, contact_force, contact_force_len(m))
 
 /* Bytes of the state (scalars and arrays) of models like m. */
