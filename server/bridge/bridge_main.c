@@ -47,8 +47,8 @@ static void servo(void *user, const ptb_sample *in, double force_n[3])
     uint64_t now_ns = ptb_now_ns();
     double now = (double)now_ns * 1e-9;
     ptb_link_model lm;
-    uint32_t v = ptb_link_client_model(s->link, s->index, &lm);
-    if (v != s->model_version) {
+    uint32_t v;
+    if (ptb_link_client_model(s->link, s->index, &lm, &v) == 0 && v != s->model_version) {
         s->model_version = v;
         ptb_render_offer(&s->render, &lm.m, lm.seq, lm.t_local_s, now);
     }
@@ -81,7 +81,7 @@ static void servo(void *user, const ptb_sample *in, double force_n[3])
     if (s->trace) {
         ptb_trace_row row = {.t = now, .gain = ro.gain, .energy = ro.energy_j,
                              .age = ro.age_s, .latch = ro.latch, .buttons = in->buttons,
-                             .model_seq = s->render.model_seq, .device = s->index};
+                             .model_seq = s->render.model_seq, .device = s->index, .pc = ro.pc_active};
         memcpy(row.pos, in->pos_m, sizeof row.pos);
         memcpy(row.vel, in->vel_m_s, sizeof row.vel);
         memcpy(row.force, ro.force_n, sizeof row.force);
@@ -141,6 +141,7 @@ static void write_stats(const char *path, servo_ctx *ctx, int n, const ptb_link_
         }
     }
     fprintf(f, "link.models %llu\n", (unsigned long long)link->models);
+    fprintf(f, "link.models_out_of_order %llu\n", (unsigned long long)link->models_out_of_order);
     fprintf(f, "link.bad_datagrams %llu\n", (unsigned long long)link->bad_datagrams);
     fprintf(f, "link.states_sent %llu\n", (unsigned long long)link->states_sent);
     fprintf(f, "link.states_dropped %llu\n", (unsigned long long)link->states_dropped);

@@ -49,15 +49,16 @@ static int load(replay_dev *r, const char *path, int device, char *err, size_t e
         int dev;
         double force[3], gain, energy, age;
         unsigned latch, buttons, seq;
-        int got = sscanf(line, "%lf,%d,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%u,%lf,%u,%u,%lf", &row.t, &dev,
+        int pc;
+        int got = sscanf(line, "%lf,%d,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%u,%lf,%u,%u,%lf,%d", &row.t, &dev,
                          &row.pos[0], &row.pos[1], &row.pos[2], &row.vel[0], &row.vel[1], &row.vel[2], &force[0],
-                         &force[1], &force[2], &gain, &latch, &energy, &buttons, &seq, &age);
-        int finite = got == 17 && isfinite(row.t) && isfinite(row.pos[0]) && isfinite(row.pos[1]) &&
+                         &force[1], &force[2], &gain, &latch, &energy, &buttons, &seq, &age, &pc);
+        int finite = got == 18 && isfinite(row.t) && isfinite(row.pos[0]) && isfinite(row.pos[1]) &&
                      isfinite(row.pos[2]) && isfinite(row.vel[0]) && isfinite(row.vel[1]) && isfinite(row.vel[2]);
         if (!finite || (r->n > 0 && dev == device && row.t < r->rows[r->n - 1].t)) {
             free(r->rows);
             fclose(f);
-            snprintf(err, errsz, "replay %s:%d: malformed row (17 finite columns, times increasing)", path, lineno);
+            snprintf(err, errsz, "replay %s:%d: malformed row (18 finite columns, times increasing)", path, lineno);
             return -1;
         }
         if (dev != device) continue;

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "clock.h"
+#include "servo_thread.h"
 
 #define HELLO_PERIOD_NS 200000000u
 #define PING_PERIOD_NS 100000000u
@@ -73,9 +74,18 @@ static void on_pong(ptb_link_client *c, const ptb_ping *p, uint64_t t4)
 
 static void on_model(ptb_link_client *c, const ptb_msg *m, uint64_t now)
 {
-    ptb_link_model lm = {.m = m->u.model, .seq = m->h.seq};
+    int d = m->h.device;
+    /* Latest wins within a session; the servo sees one sequence across sessions, so that a
+     * restarted server (counting from 1 again) is not mistaken for an old one. */
+    if (c->have_model_seq[d] && (int32_t)(m->h.seq - c->model_seq[d]) <= 0) {
+        c->models_out_of_order++;
+        return;
+    }
+    c->have_model_seq[d] = 1;
+    c->model_seq[d] = m->h.seq;
+    ptb_link_model lm = {.m = m->u.model, .seq = ++c->model_count[d]};
     lm.t_local_s = (double)((int64_t)m->u.model.t_ns - c->offset_ns) * 1e-9;
-    ptb_slot_write(&c->model[m->h.device], &lm, sizeof lm);
+    ptb_slot_write(&c->model[d], &lm, sizeof lm);
     c->models++;
     if (m->u.model.state_t_ns != 0 && now >= m->u.model.state_t_ns) {
         uint64_t bin = (now - m->u.model.state_t_ns) / 10000u;
@@ -95,6 +105,7 @@ static void on_datagram(ptb_link_client *c, const uint8_t *buf, size_t n)
     if (m.h.type == PTT_MSG_WELCOME) {
         c->session = m.u.welcome.session;
         c->npings = 0;
+        memset(c->have_model_seq, 0, sizeof c->have_model_seq);
         atomic_store(&c->lost, 0);
         atomic_store(&c->connected, 1);
         return;
@@ -214,7 +225,9 @@ int ptb_link_client_start(ptb_link_client *c, const char *path, const char *toke
         return -1;
     }
     atomic_init(&c->running, 1);
-    int rc = pthread_create(&c->thread, NULL, run, c);
+    int rt;
+    /* Below the servo, above everything else: the link is part of the haptic loop. */
+    int rc = ptb_thread_create(&c->thread, run, c, 2, &rt);
     if (rc != 0) {
         close(c->fd);
         snprintf(err, errsz, "link: cannot start the link thread: %s", strerror(rc));
@@ -242,9 +255,9 @@ void ptb_link_client_put_state(ptb_link_client *c, int dev, const ptb_state *s)
     ptb_slot_write(&c->state[dev], s, sizeof *s);
 }
 
-uint32_t ptb_link_client_model(ptb_link_client *c, int dev, ptb_link_model *out)
+int ptb_link_client_model(ptb_link_client *c, int dev, ptb_link_model *out, uint32_t *version)
 {
-    return ptb_slot_read(&c->model[dev], out, sizeof *out);
+    return ptb_slot_try_read(&c->model[dev], out, sizeof *out, version);
 }
 
 uint64_t ptb_link_client_rtt_count(const ptb_link_client *c)

@@ -19,7 +19,7 @@
 /* A model as the servo receives it. */
 typedef struct {
     ptb_model m;
-    uint32_t seq;
+    uint32_t seq;       /* counts the models of this device across sessions */
     double t_local_s;   /* m.t_ns on the bridge's clock, seconds */
 } ptb_link_model;
 
@@ -45,12 +45,15 @@ typedef struct {
     /* link thread only */
     uint32_t session, seq;
     uint32_t sent_state_version[PTB_MAX_DEVICES];
+    int have_model_seq[PTB_MAX_DEVICES];
+    uint32_t model_seq[PTB_MAX_DEVICES];   /* newest server seq in this session */
+    uint32_t model_count[PTB_MAX_DEVICES]; /* models handed to the servo, all sessions */
     int64_t offset_ns;         /* server clock minus bridge clock */
     uint64_t ping_rtt_ns[16];
     int64_t ping_offset_ns[16];
     int npings;
     /* statistics, readable after stop */
-    uint64_t models, bad_datagrams, states_sent, states_dropped, links_lost;
+    uint64_t models, models_out_of_order, bad_datagrams, states_sent, states_dropped, links_lost;
     uint32_t rtt_bins[PTB_RTT_BINS];
 } ptb_link_client;
 
@@ -64,8 +67,9 @@ void ptb_link_client_stop(ptb_link_client *c);
 /* From the servo of device dev: publish its newest state. */
 void ptb_link_client_put_state(ptb_link_client *c, int dev, const ptb_state *s);
 
-/* From the servo: the newest model of device dev and its version (0: none yet). */
-uint32_t ptb_link_client_model(ptb_link_client *c, int dev, ptb_link_model *out);
+/* From the servo: the newest model of device dev. Returns 0 and its version (0: none yet) in
+ * *version, or -1 when a write was in progress (try again next tick); never waits. */
+int ptb_link_client_model(ptb_link_client *c, int dev, ptb_link_model *out, uint32_t *version);
 
 /* Round trip device -> server -> device (ms) at quantile q, from the models' echoed state
  * times; -1 with no samples. */

@@ -15,6 +15,7 @@
 
 #include "clock.h"
 #include "seqlock.h"
+#include "servo_thread.h"
 
 struct ptb_link_server {
     ptb_link_server_def def;
@@ -51,7 +52,7 @@ static void wake_up(ptb_link_server *s)
 
 ptb_link_server_def ptb_link_server_default_def(void)
 {
-    return (ptb_link_server_def){.model_rate_hz = 500, .peer_timeout_s = 1.0};
+    return (ptb_link_server_def){.model_rate_hz = 500, .peer_timeout_s = 1.0, .realtime = 1};
 }
 
 static void note_error(ptb_link_server *s, const char *msg)
@@ -290,7 +291,8 @@ ptb_link_server *ptb_link_server_open(const ptb_link_server_def *def, char *err,
     }
     chmod(s->path, 0600);
     atomic_init(&s->running, 1);
-    int rc = pthread_create(&s->thread, NULL, run, s);
+    int rt = 0;
+    int rc = def->realtime ? ptb_thread_create(&s->thread, run, s, 2, &rt) : pthread_create(&s->thread, NULL, run, s);
     if (rc != 0) {
         unlink(s->path);
         snprintf(err, errsz, "haptic link: cannot start the link thread: %s", strerror(rc));

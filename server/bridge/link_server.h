@@ -18,9 +18,10 @@ typedef struct {
     const char *token;       /* the bridge-role token a HELLO must carry; 1..32 bytes */
     uint32_t model_rate_hz;  /* announced in WELCOME */
     double peer_timeout_s;   /* a bridge silent this long is disconnected */
+    int realtime;            /* 1: run the link thread SCHED_FIFO when the system allows it */
 } ptb_link_server_def;
 
-/* Defaults: no path or token (both must be set), 500 Hz, 1 s. */
+/* Defaults: no path or token (both must be set), 500 Hz, 1 s, real-time link thread. */
 ptb_link_server_def ptb_link_server_default_def(void);
 
 /* Binds and starts the link thread; NULL with a message on error. */

@@ -92,7 +92,7 @@ static int setup_devices(peer *p)
 
 /* The head: rotation q about the pivot (scene origin), angular velocity w, pushed through the
  * coupling of every device. */
-static void neck_step(peer *p, const ptb_state *st, const int *have, double dt, double t, ptb_model *m)
+static void neck_step(peer *p, const ptb_state *st, const int *have, double dt, ptb_model *m)
 {
     pt_vec3 tau_c = ptu_v3(0, 0, 0), fsum = ptu_v3(0, 0, 0);
     for (int d = 0; d < p->ndev; d++) {
@@ -117,7 +117,7 @@ static void neck_step(peer *p, const ptb_state *st, const int *have, double dt, 
     p->w = ptu_v3_scale(w, 1.0 / (1.0 + dt * p->o.neck_c / p->o.inertia));
     p->q = ptu_q_integrate(p->q, p->w, dt);
     if (p->log)
-        fprintf(p->log, "%.4f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t, theta.x, theta.y, theta.z,
+        fprintf(p->log, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", ptb_now_s(), theta.x, theta.y, theta.z,
                 tau_k.x, tau_k.y, tau_k.z, fsum.x, fsum.y, fsum.z);
 }
 
@@ -132,7 +132,7 @@ static void tick(void *user, uint64_t n)
     memset(st, 0, sizeof st);
     memset(m, 0, sizeof m);
     for (int d = 0; d < p->ndev; d++) have[d] = ptb_link_server_state(p->link, d, &st[d]) != 0;
-    if (p->o.kind == MODEL_NECK) neck_step(p, st, have, dt, t, m);
+    if (p->o.kind == MODEL_NECK) neck_step(p, st, have, dt, m);
     if (!p->arm_sent && t >= p->o.arm_at_s) {
         ptb_link_server_arm(p->link);
         p->arm_sent = 1;
@@ -177,7 +177,8 @@ static void usage(FILE *f)
             "  --arm-at S          ask the bridge to re-arm at S seconds\n"
             "  --silent-at S       stop sending models at S seconds\n"
             "  --duration S        exit after S seconds\n"
-            "  --log FILE          neck: t,theta xyz (rad),neck torque xyz (N m),coupling force xyz (N)\n");
+            "  --log FILE          neck, each step: CLOCK_MONOTONIC s, head angle xyz (rad), neck torque xyz (N m),\n"
+            "                      coupling force on the head xyz (N)\n");
 }
 
 int main(int argc, char **argv)
@@ -280,7 +281,7 @@ int main(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     ptb_servo_thread sim;
-    if (ptb_servo_thread_start(&sim, 1000000u, tick, &p, 0, err, sizeof err) < 0) {
+    if (ptb_servo_thread_start(&sim, 1000000u, tick, &p, 1, err, sizeof err) < 0) {
         fprintf(stderr, "partus-bridge-peer: %s\n", err);
         ptb_link_server_close(p.link);
         return 1;

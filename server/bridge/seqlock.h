@@ -24,7 +24,12 @@ void ptb_slot_init(ptb_slot *s);
 void ptb_slot_write(ptb_slot *s, const void *data, size_t n);
 
 /* Copies the newest n bytes into out and returns their version: 0 while nothing has been
- * written, then increasing by one per write. */
+ * written, then increasing by one per write. While a write is in progress it retries, sleeping
+ * briefly after a few attempts so that a preempted writer can finish. */
 uint32_t ptb_slot_read(ptb_slot *s, void *out, size_t n);
+
+/* The same without ever waiting, for the servo: up to a few attempts, then -1 (out and
+ * *version untouched) if a write was in progress throughout; 0 on success. */
+int ptb_slot_try_read(ptb_slot *s, void *out, size_t n, uint32_t *version);
 
 #endif

@@ -37,6 +37,22 @@ static void *run(void *arg)
     return NULL;
 }
 
+int ptb_thread_create(pthread_t *t, void *(*fn)(void *), void *arg, int below, int *realtime)
+{
+    pthread_attr_t attr;
+    pthread_attr_init(&attr);
+    struct sched_param sp = {.sched_priority = sched_get_priority_max(SCHED_FIFO) - below};
+    pthread_attr_setinheritsched(&attr, PTHREAD_EXPLICIT_SCHED);
+    pthread_attr_setschedpolicy(&attr, SCHED_FIFO);
+    pthread_attr_setschedparam(&attr, &sp);
+    int rc = pthread_create(t, &attr, fn, arg);
+    pthread_attr_destroy(&attr);
+    *realtime = rc == 0;
+    /* Not permitted: an ordinary thread still keeps absolute deadlines. */
+    if (rc != 0) rc = pthread_create(t, NULL, fn, arg);
+    return rc;
+}
+
 int ptb_servo_thread_start(ptb_servo_thread *s, uint64_t period_ns, ptbf_tick tick, void *user, int want_rt,
                            char *err, size_t errsz)
 {
@@ -45,24 +61,7 @@ int ptb_servo_thread_start(ptb_servo_thread *s, uint64_t period_ns, ptbf_tick ti
     s->tick = tick;
     s->user = user;
     atomic_init(&s->running, 1);
-    pthread_attr_t attr;
-    pthread_attr_init(&attr);
-    int rc = -1;
-    if (want_rt) {
-        struct sched_param sp = {.sched_priority = sched_get_priority_max(SCHED_FIFO) - 1};
-        pthread_attr_setinheritsched(&attr, PTHREAD_EXPLICIT_SCHED);
-        pthread_attr_setschedpolicy(&attr, SCHED_FIFO);
-        pthread_attr_setschedparam(&attr, &sp);
-        rc = pthread_create(&s->thread, &attr, run, s);
-        s->realtime = rc == 0;
-    }
-    if (rc != 0) {
-        /* Not permitted (or not asked): an ordinary thread still keeps absolute deadlines. */
-        pthread_attr_destroy(&attr);
-        pthread_attr_init(&attr);
-        rc = pthread_create(&s->thread, &attr, run, s);
-    }
-    pthread_attr_destroy(&attr);
+    int rc = want_rt ? ptb_thread_create(&s->thread, run, s, 1, &s->realtime) : pthread_create(&s->thread, NULL, run, s);
     if (rc != 0) {
         snprintf(err, errsz, "cannot start the servo thread: %s", strerror(rc));
         return -1;

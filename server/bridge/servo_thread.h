@@ -26,6 +26,10 @@ typedef struct {
     uint32_t late_us[PTB_JITTER_BINS];
 } ptb_servo_thread;
 
+/* Creates a thread at SCHED_FIFO priority (the maximum minus `below`) when the system allows
+ * it, an ordinary thread otherwise; *realtime says which. Returns 0 or an errno value. */
+int ptb_thread_create(pthread_t *t, void *(*fn)(void *), void *arg, int below, int *realtime);
+
 /* Starts ticking every period_ns. want_rt asks for SCHED_FIFO (kept off when refused).
  * Returns 0 or -1 with a message. */
 int ptb_servo_thread_start(ptb_servo_thread *s, uint64_t period_ns, ptbf_tick tick, void *user, int want_rt,

@@ -6,9 +6,10 @@
 
 static void write_row(FILE *f, const ptb_trace_row *r)
 {
-    fprintf(f, "%.6f,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%u,%.9g,%u,%u,%.6f\n", r->t, r->device,
+    /* %.17g: a row read back (replay, tests) holds the very doubles the servo used. */
+    fprintf(f, "%.6f,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%u,%.17g,%u,%u,%.6f,%d\n", r->t, r->device,
             r->pos[0], r->pos[1], r->pos[2], r->vel[0], r->vel[1], r->vel[2], r->force[0], r->force[1], r->force[2],
-            r->gain, r->latch, r->energy, r->buttons, r->model_seq, r->age);
+            r->gain, r->latch, r->energy, r->buttons, r->model_seq, r->age, r->pc);
 }
 
 static void drain(ptb_trace *t)

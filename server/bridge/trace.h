@@ -2,7 +2,8 @@
  * writer thread through one single-producer ring per device, so that the servo never waits
  * on the disk (rows are dropped and counted when the writer falls behind). The replay backend
  * reads these files back. t_s is CLOCK_MONOTONIC in seconds; latch holds ptt_latch bits. Columns:
- *   t_s,device,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,fx_n,fy_n,fz_n,gain,latch,energy_j,buttons,model_seq,age_s */
+ *   t_s,device,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,fx_n,fy_n,fz_n,gain,latch,energy_j,buttons,model_seq,age_s,pc
+ * (pc: 1 when the passivity controller changed the force at that tick). */
 #ifndef PTB_TRACE_H
 #define PTB_TRACE_H
 
@@ -14,13 +15,13 @@
 #include "protocol.h"
 
 #define PTB_TRACE_HEADER \
-    "t_s,device,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,fx_n,fy_n,fz_n,gain,latch,energy_j,buttons,model_seq,age_s"
+    "t_s,device,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,fx_n,fy_n,fz_n,gain,latch,energy_j,buttons,model_seq,age_s,pc"
 #define PTB_TRACE_RING 16384 /* rows per device, a power of two */
 
 typedef struct {
     double t, pos[3], vel[3], force[3], gain, energy, age;
     uint32_t latch, buttons, model_seq;
-    int device;
+    int device, pc;
 } ptb_trace_row;
 
 typedef struct {
