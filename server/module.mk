@@ -26,3 +26,8 @@ $(BUILD)/tests/integration/server_lws_client.o: CFLAGS += $(PROTO_CFLAGS)
 $(SERVER_CLIENT): $(BUILD)/tests/integration/server_lws_client.o $(LIBPROTO)
 	$(CC) $(CFLAGS) $^ -o $@ -lwebsockets $(LDLIBS_PROTO) -lm
 TEST_PROGRAMS += $(SERVER_CLIENT)
+
+# The streaming benchmark (tests/bench/stream_bench.c) talks to a real partusd over lws.
+$(BUILD)/tests/bench/stream_bench.o: CFLAGS += $(PROTO_CFLAGS)
+$(BUILD)/tests/bench/stream_bench: $(LIBPROTO) | $(PARTUSD)
+$(BUILD)/tests/bench/stream_bench: LDLIBS_ENGINE := $(LIBPROTO) -lwebsockets $(LDLIBS_ENGINE)
