@@ -96,7 +96,9 @@ static pd_session *target(pd_conn *c, json_t *args, ptp_err *rc, char *err, size
     } else if (s->net_state == PD_FAILED) {
         /* a loading session queues commands; its thread runs them once the model is ready */
         *rc = PTP_ERR_CONFLICT;
-        snprintf(err, errsz, "session %u is %s", s->id, state_name(s->net_state));
+        pthread_mutex_lock(&s->lock);
+        snprintf(err, errsz, "session %u failed: %.900s", s->id, s->error);
+        pthread_mutex_unlock(&s->lock);
         s = NULL;
     }
     return s;

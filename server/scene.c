@@ -9,15 +9,36 @@ const char *const pd_metric_names[PD_NMETRIC] = {
     "neck_torque_bend_nm", "neck_torque_twist_nm", "neck_torque_lateral_nm",
     "neck_force_x_n", "neck_force_y_n", "neck_force_z_n",
     "neck_stretch_m", "kinetic_energy_j", "sim_time_s",
+    "leading_y_m", "station_cm", "rotation_deg", "expulsion_n",
 };
 
-void pd_metric_values(const pt_metrics_t *mt, float out[PD_NMETRIC])
+void pd_metric_values(const pt_model *m, const pt_data *d, float out[PD_NMETRIC])
 {
-    const double v[PD_NMETRIC] = {mt->neck_flexion, mt->neck_axial, mt->neck_lateral,
-                                  mt->neck_torque[0], mt->neck_torque[1], mt->neck_torque[2],
-                                  mt->neck_force[0], mt->neck_force[1], mt->neck_force[2],
-                                  mt->neck_stretch, mt->kinetic_energy, mt->time};
+    pt_metrics_t mt;
+    pt_labour_metrics lm;
+    pt_metrics(m, d, &mt);
+    pt_labour_metrics_of(m, d, &lm);
+    const double v[PD_NMETRIC] = {mt.neck_flexion, mt.neck_axial, mt.neck_lateral,
+                                  mt.neck_torque[0], mt.neck_torque[1], mt.neck_torque[2],
+                                  mt.neck_force[0], mt.neck_force[1], mt.neck_force[2],
+                                  mt.neck_stretch, mt.kinetic_energy, mt.time,
+                                  lm.leading_y, lm.station_cm, lm.rotation_deg, lm.expulsion_n};
     for (int i = 0; i < PD_NMETRIC; i++) out[i] = (float)v[i];
+}
+
+json_t *pd_event_json(const pt_model *m, const pt_data *d, int event)
+{
+    json_t *o = json_pack("{s:s,s:f}", "movement", pt_event_name(event), "time_s", pt_event_time(m, d, event));
+    if (event == PT_EV_ARREST) json_object_set_new(o, "arrest", json_string(pt_arrest_name(pt_arrest_reason(m, d))));
+    return o;
+}
+
+json_t *pd_events_json(const pt_model *m, const pt_data *d)
+{
+    json_t *a = json_array();
+    for (int i = 0; i < PT_NEVENT; i++)
+        if (pt_event_time(m, d, i) >= 0) json_array_append_new(a, pd_event_json(m, d, i));
+    return a;
 }
 
 static const char *shape_name(int shape)

@@ -13,7 +13,7 @@
 #include <pthread.h>
 #include <stdint.h>
 
-#define PD_NMETRIC 12
+#define PD_NMETRIC 16
 #define PD_MAX_SNAPSHOTS 8
 #define PD_MAX_QUEUED_CMDS 64
 
@@ -114,7 +114,11 @@ char *pd_session_exec(pd_session *s, pd_cmd *cmd, ptp_err *result);
 char *pd_scene_json(const pd_session *s, const pt_model *m, double frame_rate_hz);
 /* Names of the PD_NMETRIC values of the metrics block, and filling them. */
 extern const char *const pd_metric_names[PD_NMETRIC];
-void pd_metric_values(const pt_metrics_t *mt, float out[PD_NMETRIC]);
+void pd_metric_values(const pt_model *m, const pt_data *d, float out[PD_NMETRIC]);
+/* The cardinal movements that have happened: [{movement, time_s[, arrest]}]. */
+json_t *pd_events_json(const pt_model *m, const pt_data *d);
+/* One cardinal-movement event's data. */
+json_t *pd_event_json(const pt_model *m, const pt_data *d, int event);
 
 /* Checkpoints (checkpoint.c): file per session in the state directory. */
 int pd_checkpoint_write(const pd_session *s, const char *dir, char *err, size_t errsz);

@@ -41,23 +41,24 @@ static json_t *state_json(pd_session *s)
                                                 "vel_m_s", vec(d->body_vel + 3 * i, 3), "angvel_rad_s",
                                                 vec(d->body_angvel + 3 * i, 3)));
     pthread_mutex_lock(&s->lock);
-    json_t *o = json_pack("{s:I,s:s,s:f,s:I,s:b,s:f,s:f,s:f,s:I,s:o,s:o}", "session", (json_int_t)s->id,
+    json_t *o = json_pack("{s:I,s:s,s:f,s:I,s:b,s:f,s:f,s:f,s:I,s:o,s:o,s:o}", "session", (json_int_t)s->id,
                           "scenario", s->scenario, "time_s", d->time, "nstep", (json_int_t)d->nstep, "running",
                           s->running, "time_scale", s->time_scale, "rtf", s->rtf, "step_time_s", s->step_time_s,
-                          "warnings", (json_int_t)d->warnings, "state_hash", hash_json(s), "bodies", bodies);
+                          "warnings", (json_int_t)d->warnings, "state_hash", hash_json(s), "bodies", bodies,
+                          "events", pd_events_json(m, d));
     pthread_mutex_unlock(&s->lock);
     return o;
 }
 
 static json_t *metrics_json(pd_session *s)
 {
-    pt_metrics_t mt;
-    pt_metrics(s->m, s->d, &mt);
     float v[PD_NMETRIC];
-    pd_metric_values(&mt, v);
+    pd_metric_values(s->m, s->d, v);
     json_t *o = json_object();
     json_object_set_new(o, "time_s", json_real(s->d->time));
-    for (int i = 0; i < PD_NMETRIC - 1; i++) json_object_set_new(o, pd_metric_names[i], json_real(v[i]));
+    for (int i = 0; i < PD_NMETRIC; i++)
+        if (strcmp(pd_metric_names[i], "sim_time_s") != 0) json_object_set_new(o, pd_metric_names[i], json_real(v[i]));
+    json_object_set_new(o, "events", pd_events_json(s->m, s->d));
     pthread_mutex_lock(&s->lock);
     json_object_set_new(o, "rtf", json_real(s->rtf));
     json_object_set_new(o, "step_time_s", json_real(s->step_time_s));

@@ -34,8 +34,8 @@ static void publish(pd_session *s)
 {
     const pt_model *m = s->m;
     const pt_data *d = s->d;
-    pt_metrics_t mt;
-    pt_metrics(m, d, &mt);
+    float metric[PD_NMETRIC];
+    pd_metric_values(m, d, metric);
     pthread_mutex_lock(&s->lock);
     for (int i = 0; i < m->nbody; i++) {
         float *p = s->slot_pose + 7 * i;
@@ -43,7 +43,7 @@ static void publish(pd_session *s)
         for (int k = 0; k < 4; k++) p[3 + k] = (float)d->body_quat[4 * i + k];
     }
     s->slot_nbody = m->nbody;
-    pd_metric_values(&mt, s->slot_metric);
+    memcpy(s->slot_metric, metric, sizeof metric);
     s->slot_time = d->time;
     s->slot_seq++;
     pthread_mutex_unlock(&s->lock);
@@ -125,6 +125,8 @@ void *pd_session_sim_main(void *arg)
     int running = s->running;
     double time_scale = s->time_scale;
     int dirty = 1; /* publish at once, whatever the run state */
+    int reported[PT_NEVENT]; /* cardinal movements already announced */
+    for (int i = 0; i < PT_NEVENT; i++) reported[i] = pt_event_time(s->m, s->d, i) >= 0;
     for (;;) {
         pthread_mutex_lock(&s->lock);
         int stop = s->stop;
@@ -159,6 +161,8 @@ void *pd_session_sim_main(void *arg)
             wall0 = pd_now();
             sim0 = s->d->time;
             dirty = 1;
+            /* after reset, restore or a new model, announce what happens from this state on */
+            for (int i = 0; i < PT_NEVENT; i++) reported[i] = pt_event_time(s->m, s->d, i) >= 0;
             lws_cancel_service(pd.ctx);
         }
         t = pd_now();
@@ -178,6 +182,12 @@ void *pd_session_sim_main(void *arg)
                 sim0 = s->d->time;
             }
         }
+        for (int i = 0; i < PT_NEVENT; i++)
+            if (!reported[i] && pt_event_time(s->m, s->d, i) >= 0) {
+                reported[i] = 1;
+                push_event(s, "cardinal", pd_event_json(s->m, s->d, i));
+                lws_cancel_service(pd.ctx);
+            }
         if (s->d->warnings != warnings) {
             push_event(s, "warning", json_pack("{s:I,s:s}", "count", (json_int_t)s->d->warnings, "message",
                                                "numerical trouble: a step was rolled back"));

@@ -138,5 +138,54 @@ async def frames_match_state():
         await c.close()
 
 
+LABOUR = {
+    "name": "labour-free", "time_step_s": 0.001, "gravity": False,
+    "bodies": [
+        {"name": "trunk", "mass_kg": 2.5, "position_m": [0, 0, 0], "linear_damping_ns_per_m": 100,
+         "rotational_damping_nms_per_deg": 0.05, "shape": {"type": "ellipsoid", "size_m": [0.06, 0.1, 0.045]}},
+        {"name": "head", "mass_kg": 1.5, "position_m": [0, 0.136, 0], "linear_damping_ns_per_m": 100,
+         "rotational_damping_nms_per_deg": 0.01, "shape": {"type": "ellipsoid", "size_m": [0.047, 0.05, 0.0575]}}],
+    "neck": {"preset": "NM03-table-4.5", "parent": "trunk", "child": "head", "parent_anchor_m": [0, 0.1, 0]},
+    "labour": {"fetal_position": "LOT", "head_position_m": [0, 0.1, 0], "interspinous_y_m": -0.04,
+               "outlet_y_m": -0.09, "stall_s": 5,
+               "expulsion": {"base_n": 30, "peak_start_n": 30, "peak_max_n": 30}},
+}
+
+
+async def cardinal_events_pushed():
+    import json
+    import shutil
+    import tempfile
+    scen = tempfile.mkdtemp(prefix="partus-scen-")
+    shutil.copy(os.path.join(os.environ.get("PARTUS_ROOT", "."), "assets", "scenarios", "neck-bench.json"), scen)
+    with open(os.path.join(scen, "labour-free.json"), "w") as f:
+        json.dump(LABOUR, f)
+    with Daemon(config={"scenario_dir": scen}) as d:
+        c = await Client.connect(d.url(role="instructor"))
+        names = [x["name"] for x in (await c.ok("list_scenarios"))["scenarios"]]
+        assert names == ["labour-free.json", "neck-bench.json"], names
+        s = (await c.ok("load_scenario", {"scenario": "labour-free.json"}))["session"]
+        await c.ok("subscribe", {"session": s})
+        await c.ok("start", {"session": s})
+        await c.wait_for(lambda: any(e[1].get("data", {}).get("movement") == "expulsion"
+                                     for e in c.events if e[0] == "event"), 30, "expulsion")
+        await c.ok("pause", {"session": s})
+        state = await c.ok("get_state", {"session": s})
+        pushed = [e[1]["data"] for e in c.events if e[0] == "event" and e[1]["event"] == "cardinal"]
+        assert sorted((p["movement"], p["time_s"]) for p in pushed) == \
+            sorted((e["movement"], e["time_s"]) for e in state["events"]), (pushed, state["events"])
+        assert {"descent", "engagement", "expulsion"} <= {p["movement"] for p in pushed}, pushed
+        # the labour metrics in the frames agree with get_metrics once paused
+        metrics = await c.ok("get_metrics", {"session": s})
+        await c.wait_for(lambda: c.frames and c.frames[-1]["time"] == metrics["time_s"], 5, "paused frame")
+        names = c.scene()["metrics"]
+        for key in ("station_cm", "expulsion_n", "leading_y_m"):
+            got = c.frames[-1]["metrics"][names.index(key)]
+            assert abs(got - metrics[key]) <= 1e-5 * max(1, abs(metrics[key])), (key, got, metrics[key])
+        assert metrics["station_cm"] > 0, metrics
+        await c.close()
+    shutil.rmtree(scen)
+
+
 run_cases("server_control", [http_endpoints, pause_step_reset, params_and_ranges, snapshot_force_restore,
-                             frames_match_state])
+                             frames_match_state, cardinal_events_pushed])

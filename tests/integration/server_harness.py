@@ -68,8 +68,9 @@ class Daemon:
 
     def start(self, extra=None):
         self.log = open(os.path.join(self.dir, "partusd.log"), "a")
+        env = dict(os.environ, PARTUS_DATA_DIR=os.path.join(ROOT, "assets", "data"))
         self.proc = subprocess.Popen([PARTUSD, "--config", self.config_path] + self.args + list(extra or []),
-                                     stdout=subprocess.PIPE, stderr=self.log, text=True)
+                                     stdout=subprocess.PIPE, stderr=self.log, text=True, env=env)
         line = self.proc.stdout.readline()
         m = re.search(r":(\d+)/", line)
         if not m:
