@@ -88,7 +88,7 @@ typedef struct pd_session {
     double latest_time;
     int nviewers;
     struct pd_record *rec;
-    int reaped;
+    int reaped;               /* to be removed after this service pass */
 } pd_session;
 
 /* Creates a session that will load scenario_path in its own thread (state PD_LOADING).

@@ -53,7 +53,7 @@ static pd_frame *frame_for(pd_session *s, int fields)
 {
     int k = mask_of(fields);
     if (s->latest[k] && s->latest_seq[k] == s->encoded_seq) return s->latest[k];
-    if (s->state == PD_REPLAY || !s->net_pose) return s->latest[PD_FIELD_ALL];
+    if (s->net_state == PD_REPLAY || !s->net_pose) return s->latest[PD_FIELD_ALL];
     ptp_buf payload = {0};
     if ((k & PD_FIELD_POSES) && ptp_put_poses(&payload, (uint32_t)s->net_nbody, s->net_pose) != 0) goto fail;
     if ((k & PD_FIELD_METRICS) && ptp_put_metrics(&payload, PD_NMETRIC, s->net_metric) != 0) goto fail;
@@ -157,6 +157,7 @@ static void service_session(pd_session *s)
     char error[sizeof s->error];
     memcpy(error, s->error, sizeof error);
     pthread_mutex_unlock(&s->lock);
+    if (state == PD_FAILED && s->net_state != PD_FAILED) fprintf(stderr, "partusd: session %u: %s\n", s->id, error);
     s->net_state = state;
 
     if (s->load_conn && state != PD_LOADING) {
@@ -169,6 +170,8 @@ static void service_session(pd_session *s)
             pd_conn_send_text(c, reply);
         }
         s->load_conn = 0;
+        /* a session that never loaded has nothing to show: it goes once its caller knows */
+        if (state == PD_FAILED) s->reaped = 1;
     }
     for (pd_msg *m; (m = pd_msgq_pop(&out));) {
         if (s->rec && m->record_kind) pd_record_put(s->rec, m->record_kind, pd_now(), pd_msg_text(m), m->len);
@@ -227,6 +230,8 @@ static void service_session(pd_session *s)
 void pd_service_sessions(void)
 {
     for (int i = 0; i < pd.nsessions; i++) service_session(pd.sessions[i]);
+    for (int i = pd.nsessions - 1; i >= 0; i--)
+        if (pd.sessions[i]->reaped) pd_remove_session(pd.sessions[i]);
 }
 
 static int write_next(pd_conn *c)

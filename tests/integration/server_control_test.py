@@ -187,5 +187,33 @@ async def cardinal_events_pushed():
     shutil.rmtree(scen)
 
 
-run_cases("server_control", [http_endpoints, pause_step_reset, params_and_ranges, snapshot_force_restore,
+async def broken_scenarios_refused():
+    import shutil
+    import tempfile
+    scen = tempfile.mkdtemp(prefix="partus-scen-")
+    shutil.copy(os.path.join(os.environ.get("PARTUS_ROOT", "."), "assets", "scenarios", "neck-bench.json"), scen)
+    with open(os.path.join(scen, "broken.json"), "w") as f:
+        f.write('{"time_step_s": -1, "bodies": []}')
+    with Daemon(config={"scenario_dir": scen}) as d:
+        c = await Client.connect(d.url(role="instructor"))
+        before = await c.ok("get_state")
+        r = await c.call("load_scenario", {"scenario": "broken.json"})
+        assert not r["ok"] and r["error"]["code"] == "engine" and "time_step_s" in r["error"]["message"], r
+        listed = (await c.ok("list_sessions"))["sessions"]
+        assert [s["session"] for s in listed] == [1], listed
+        # into the running session: refused, and the old model keeps running
+        r = await c.call("load_scenario", {"scenario": "broken.json", "session": 1})
+        assert r["error"]["code"] == "engine", r
+        after = await c.ok("get_state")
+        assert after["running"] and after["time_s"] > before["time_s"] and after["scenario"] == "neck-bench.json"
+        # a good swap resets the session onto the new model, paused
+        r = await c.ok("load_scenario", {"scenario": "neck-bench.json", "session": 1})
+        st = await c.ok("get_state")
+        assert not st["running"] and st["time_s"] == 0, st
+        await c.close()
+        await still_answers(d)
+    shutil.rmtree(scen)
+
+
+run_cases("server_control", [broken_scenarios_refused, http_endpoints, pause_step_reset, params_and_ranges, snapshot_force_restore,
                              frames_match_state, cardinal_events_pushed])
