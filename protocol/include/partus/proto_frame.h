@@ -60,6 +60,28 @@ size_t ptp_quantize(const double *disp, size_t n3, double quantum, int16_t *out)
  * (the sender then sends a keyframe instead). */
 int ptp_delta(const int16_t *cur, const int16_t *key, size_t n3, int16_t *out);
 
+/* The sender's side of one tissue's displacement stream: keeps the current keyframe and writes
+ * either a TISSUE_KEY block (when forced, every key_interval frames, or when a delta would leave
+ * the int16 range) or a TISSUE_DELTA block against that keyframe. Zero-initialise, then
+ * ptp_tissue_track_init; free with ptp_tissue_track_free. */
+typedef struct {
+    uint32_t id, nnode;
+    float quantum;
+    uint32_t key_interval;   /* frames between keyframes (>= 1) */
+    uint32_t since_key;
+    uint64_t key_seq;        /* seq of the current keyframe, 0 = none yet */
+    int16_t *key, *cur, *delta; /* nnode x 3 each */
+} ptp_tissue_track;
+
+int ptp_tissue_track_init(ptp_tissue_track *t, uint32_t id, uint32_t nnode, float quantum, uint32_t key_interval);
+/* 1 when the next frame of this track must be a keyframe (disp: nnode x 3 displacements, m). */
+int ptp_tissue_track_needs_key(ptp_tissue_track *t, const double *disp);
+/* Appends the block for frame seq: a keyframe when `key` is set (all tracks of a frame share the
+ * decision, so that the frame's base_seq is one keyframe), else a delta. Call
+ * ptp_tissue_track_needs_key first with the same disp. 0 or PTP_ENOMEM / PTP_ERANGE. */
+int ptp_tissue_track_put(ptp_tissue_track *t, ptp_buf *payload, uint64_t seq, int key);
+void ptp_tissue_track_free(ptp_tissue_track *t);
+
 /* A frame split into messages: message i is data[off[i] .. off[i]+len[i]), and `pre` writable
  * bytes precede each message (libwebsockets' LWS_PRE). */
 typedef struct {
