@@ -44,4 +44,21 @@ int anat_transform(pt_trimesh *m, const double R[9], pt_vec3 t, char *err, size_
 /* Largest distance of any vertex outside the plane of any triangle (m): 0 for a convex mesh. */
 double anat_convexity_excess(const pt_trimesh *m);
 
+
+/* ---- swept tubes ---- */
+
+/* One control section of a swept tube: the section's innermost point p (its extreme along din),
+ * the direction din towards the canal, the major axis m and the half-lengths a1 along m and a2
+ * across it (t x m, t the tube's tangent). */
+typedef struct {
+    pt_vec3 p, din, m;
+    double a1, a2;
+} anat_section;
+
+/* Appends a tube through the control sections (Catmull-Rom in all fields): a closed loop, or open
+ * with flat caps; about nsamp rings of nring points, each ring the superellipse
+ * (sgn cos^e, sgn sin^e) (e = 1 an ellipse, e < 1 boxier). Outward by construction of the
+ * enclosed volume's sign. Returns 0 or -1 (out of memory, or fewer than 2 sections). */
+int anat_sweep(anat_builder *out, const anat_section *cs, int ncs, int closed, int nsamp, int nring, double e);
+
 #endif

@@ -129,6 +129,8 @@ int pt_anatomy_pelvis_frame(pt_pelvis *pv, char *err, size_t errsz)
         }
     }
     if (top < 0) return fail(err, errsz, "pelvis: no hip-bone surface near the midline (no pubic symphysis)");
+    /* The symphysis lies on the midline between the two pubic faces. */
+    lm.symph_top.x = lm.symph_bottom.x = x0;
     /* Promontory: the anterior-superior corner (largest y + z) of the upper half of the sacrum
      * within 5 mm of its own midline. */
     double slo[3], shi[3];
@@ -201,6 +203,7 @@ int pt_anatomy_pelvis_frame(pt_pelvis *pv, char *err, size_t errsz)
             if (d < near) near = d, lm.symph_obstetric = p;
         }
     }
+    lm.symph_obstetric.x = x0;
     /* Inlet transverse: ray casts along +-x from the line below the conjugate. */
     pt_vec3 c0 = ptu_v3_madd(ptu_v3_madd(lm.promontory, ptu_v3_sub(lm.symph_top, lm.promontory), PT_INLET_TRANSVERSE_FRACTION),
                              f.y, -PT_INLET_TRANSVERSE_BELOW_M);
