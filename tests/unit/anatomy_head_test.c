@@ -2,7 +2,9 @@
  * closed outward convex surfaces, mass properties of the mesh against the analytic ellipsoid,
  * the foramen magnum behind the centre (so an axial push flexes), and range errors. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "anatomy_mesh.h"
 #include "check.h"
@@ -188,5 +190,77 @@ static void trunk_errors(void)
     CHECK(m.vert == NULL);
 }
 
+static void presets_file(void)
+{
+    char path[1024], err[256] = "";
+    const char *root = getenv("PARTUS_ROOT");
+    snprintf(path, sizeof path, "%s/assets/anatomy/fetus-presets.json", root ? root : ".");
+    pt_head_params h, hd;
+    pt_head_params_default(&hd);
+    CHECK_EQ_INT(pt_head_params_load(path, "term", &h, err, sizeof err), 0);
+    CHECK_MSG(!err[0], "%s", err);
+    CHECK_NEAR(h.bpd_m, hd.bpd_m, 1e-12);
+    CHECK_NEAR(h.of_m, hd.of_m, 1e-12);
+    CHECK_NEAR(h.sob_m, hd.sob_m, 1e-12);
+    CHECK_NEAR(h.mv_m, hd.mv_m, 1e-12);
+    CHECK_NEAR(h.mass_kg, hd.mass_kg, 1e-12);
+    CHECK_NEAR(h.fm_posterior_m, hd.fm_posterior_m, 1e-12);
+    CHECK_EQ_INT(pt_head_params_load(path, "thesis_8.8", &h, err, sizeof err), 0);
+    CHECK_NEAR(h.bpd_m, 0.088, 1e-12);
+    CHECK_NEAR(h.of_m, hd.of_m, 0);
+    CHECK_EQ_INT(pt_head_params_load(path, "luck_05P", &h, err, sizeof err), 0);
+    CHECK_NEAR(h.mass_kg, 0.665, 1e-12); /* thesis Table 3.10 */
+    pt_trunk_params t, td;
+    pt_trunk_params_default(&td);
+    CHECK_EQ_INT(pt_trunk_params_load(path, "term", &t, err, sizeof err), 0);
+    CHECK_NEAR(t.bisacromial_m, td.bisacromial_m, 1e-12);
+    CHECK_NEAR(t.chest_depth_m, td.chest_depth_m, 1e-12);
+    CHECK_NEAR(t.length_m, td.length_m, 1e-12);
+    CHECK_NEAR(t.shoulder_drop_m, td.shoulder_drop_m, 1e-12);
+    CHECK_NEAR(t.mass_kg, td.mass_kg, 1e-12);
+    CHECK_EQ_INT(t.variant, td.variant);
+    CHECK_EQ_INT(pt_trunk_params_load(path, "thesis_half", &t, err, sizeof err), 0);
+    CHECK_EQ_INT(t.variant, PTT_TRUNK_HALF);
+    CHECK_NEAR(t.bisacromial_m, 0.12, 1e-12);
+    CHECK_EQ_INT(pt_trunk_params_load(path, "luck_nm02", &t, err, sizeof err), 0);
+    CHECK_NEAR(t.mass_kg, 2.085, 1e-12);
+    /* Every preset builds. */
+    const char *heads[] = {"term", "thesis_8.8", "ismail_9.07", "ismail_9.55", "luck_05P"};
+    for (int i = 0; i < 5; i++) {
+        pt_trimesh m;
+        CHECK_EQ_INT(pt_head_params_load(path, heads[i], &h, err, sizeof err), 0);
+        CHECK_EQ_INT(pt_anatomy_head(&h, &m, NULL, err, sizeof err), 0);
+        ptu_trimesh_free(&m);
+    }
+    CHECK_EQ_INT(pt_head_params_load(path, "giant", &h, err, sizeof err), PT_ENOENT);
+    CHECK_MSG(strstr(err, "head.giant") != NULL, "%s", err);
+    CHECK_EQ_INT(pt_trunk_params_load("/nonexistent.json", "term", &t, err, sizeof err), PT_EINVAL);
+}
+
+static void presets_bad_fields(void)
+{
+    char path[] = "/tmp/partus-fetus-XXXXXX";
+    int fd = mkstemp(path);
+    CHECK(fd >= 0);
+    const char text[] = "{\"head\": {\"a\": {\"bpd\": 9}, \"b\": {\"bpd_cm\": \"9\"}},"
+                        " \"trunk\": {\"c\": {\"variant\": \"third\"}}}";
+    CHECK(write(fd, text, sizeof text - 1) == (ssize_t)(sizeof text - 1));
+    close(fd);
+    pt_head_params h;
+    pt_head_params_default(&h);
+    pt_head_params keep = h;
+    pt_trunk_params t;
+    char err[256] = "";
+    CHECK_EQ_INT(pt_head_params_load(path, "a", &h, err, sizeof err), PT_EINVAL);
+    CHECK_MSG(strstr(err, "unknown field \"bpd\"") != NULL, "%s", err);
+    CHECK_EQ_INT(pt_head_params_load(path, "b", &h, err, sizeof err), PT_EINVAL);
+    CHECK_MSG(strstr(err, "b.bpd_cm is not a number") != NULL, "%s", err);
+    CHECK_NEAR(h.bpd_m, keep.bpd_m, 0); /* left as it was */
+    CHECK_EQ_INT(pt_trunk_params_load(path, "c", &t, err, sizeof err), PT_EINVAL);
+    CHECK_MSG(strstr(err, "variant") != NULL, "%s", err);
+    unlink(path);
+}
+
 CHECK_MAIN("anatomy_head", CASE(head_diameters), CASE(head_mass_properties), CASE(head_closed_convex), CASE(head_errors),
-           CASE(trunk_shapes), CASE(trunk_mass_properties), CASE(trunk_errors))
+           CASE(trunk_shapes), CASE(trunk_mass_properties), CASE(trunk_errors), CASE(presets_file),
+           CASE(presets_bad_fields))

@@ -48,6 +48,10 @@ typedef struct pt_head_info {
  * MV 13.5 cm, mass 1.5 kg (thesis Table 4.5), foramen magnum 1.5 cm behind the centre. */
 void pt_head_params_default(pt_head_params *p);
 
+/* Reads preset name of the head section of a file like assets/anatomy/fetus-presets.json (the
+ * fields it lists override the defaults). Returns 0, or PT_ENOENT / PT_EINVAL with a message. */
+int pt_head_params_load(const char *path, const char *name, pt_head_params *p, char *err, size_t errsz);
+
 /* Builds the convex head surface (a solid ellipsoid whose chords are the four diameters) and its
  * landmarks. Returns 0, or a negative PT_E code with a message in err (out of range, or diameters
  * that no ellipsoid has); mesh and info are then untouched. */
@@ -80,6 +84,9 @@ typedef struct pt_trunk_info {
 /* Term neonate: bisacromial 12.4 cm (term mean, Verspyck et al. 1999: 12.06-12.76 cm), chest depth
  * 9.5 cm, length 22 cm, shoulders 3 cm below the neck, mass 2.5 kg (thesis Table 4.5), whole. */
 void pt_trunk_params_default(pt_trunk_params *p);
+
+/* As pt_head_params_load, for the trunk section. */
+int pt_trunk_params_load(const char *path, const char *name, pt_trunk_params *p, char *err, size_t errsz);
 
 /* Builds the convex trunk surface and its landmarks; errors as pt_anatomy_head. */
 int pt_anatomy_trunk(const pt_trunk_params *p, pt_trimesh *mesh, pt_trunk_info *info, char *err, size_t errsz);
