@@ -193,9 +193,9 @@ static int build_hip(const layout *L, const pt_pelvimetry *g, double side, anat_
         {notch, med, lat, 0.6, 0.6},
         {si_mid, med, unit(1, 0.3, 0), 0.7, 0.8},
         {si_top, med, unit(1, 0.5, 0), 1.0, 0.7},
-        {brim_p, TOWARDS_CENTRE(brim_p), unit(0.8, 1, 0), 2.2, 0.65},
-        {brim_l, med, unit(0.6, 1, 0), 3.0, 0.65},
-        {brim_a, TOWARDS_CENTRE(brim_a), unit(0.5, 1, 0.15), 2.4, 0.65},
+        {brim_p, TOWARDS_CENTRE(brim_p), unit(0.9, 1, 0), 3.0, 0.65},
+        {brim_l, med, unit(0.9, 1, 0), 4.2, 0.65},
+        {brim_a, TOWARDS_CENTRE(brim_a), unit(0.8, 1, 0.2), 3.2, 0.65},
         {pecten, TOWARDS_CENTRE(pecten), unit(0.1, 1, 0.4), 1.0, 0.55},
         {tubercle, TOWARDS_CENTRE(tubercle), ant, 0.9, 0.6},
     };
