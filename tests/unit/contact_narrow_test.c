@@ -33,7 +33,7 @@ static void sphere_anywhere_on_floor(void)
     /* Over a cell's interior, its diagonal, its edges and a vertex shared by six triangles. */
     for (int i = 0; i <= 10; i++)
         for (int j = 0; j <= 10; j++) {
-            pt_convex_pose c = {&s, ptu_v3(0.1 * i / 10.0, r - depth, 0.1 * j / 10.0), ptu_q_identity()};
+            pt_convex_pose c = {&s, ptu_v3(0.1 * i / 10.0, r - depth, 0.1 * j / 10.0), ptu_q_identity(), 0};
             pt_manifold mf;
             collide(&c, &m, &b, &mf);
             if (mf.n != 1) {
@@ -48,40 +48,41 @@ static void sphere_anywhere_on_floor(void)
         }
     CHECK_EQ_INT(bad, 0);
     /* Above the floor: nothing; centre below the floor (behind the one-sided triangles): nothing. */
-    pt_convex_pose up = {&s, ptu_v3(0.03, r + 1e-4, 0.02), ptu_q_identity()};
+    pt_convex_pose up = {&s, ptu_v3(0.03, r + 1e-4, 0.02), ptu_q_identity(), 0};
     CHECK_EQ_INT(ptu_collide_convex_mesh(&up, &m, &b, cand, CAND, raw, RAW, NULL), 0);
-    pt_convex_pose below = {&s, ptu_v3(0.03, -0.01, 0.02), ptu_q_identity()};
+    pt_convex_pose below = {&s, ptu_v3(0.03, -0.01, 0.02), ptu_q_identity(), 0};
     CHECK_EQ_INT(ptu_collide_convex_mesh(&below, &m, &b, cand, CAND, raw, RAW, NULL), 0);
     ptu_bvh_free(&b);
     ptu_trimesh_free(&m);
 }
 
-static double quad_area(const pt_manifold *mf)
+/* Area of the convex hull of the manifold's points in the x-z plane (gift wrapping). */
+static double hull_area(const pt_manifold *mf)
 {
-    /* Area of the convex hull of four points in the x-z plane (shoelace after angular sort). */
-    double cx = 0, cz = 0;
-    for (int i = 0; i < mf->n; i++) cx += mf->pt[i].pos.x / mf->n, cz += mf->pt[i].pos.z / mf->n;
-    int order[4] = {0, 1, 2, 3};
-    for (int i = 0; i < mf->n; i++)
-        for (int j = i + 1; j < mf->n; j++) {
-            double ai = atan2(mf->pt[order[i]].pos.z - cz, mf->pt[order[i]].pos.x - cx);
-            double aj = atan2(mf->pt[order[j]].pos.z - cz, mf->pt[order[j]].pos.x - cx);
-            if (aj < ai) {
-                int t = order[i];
-                order[i] = order[j];
-                order[j] = t;
-            }
+    int start = 0, hull[PT_MANIFOLD_MAX + 1], nh = 0;
+    for (int i = 1; i < mf->n; i++)
+        if (mf->pt[i].pos.x < mf->pt[start].pos.x) start = i;
+    int cur = start;
+    do {
+        hull[nh++] = cur;
+        int next = (cur + 1) % mf->n;
+        for (int i = 0; i < mf->n; i++) {
+            const pt_vec3 *o = &mf->pt[cur].pos, *a = &mf->pt[next].pos, *b = &mf->pt[i].pos;
+            double cr = (a->x - o->x) * (b->z - o->z) - (a->z - o->z) * (b->x - o->x);
+            if (cr < 0) next = i;
         }
-    double a = 0;
-    for (int i = 0; i < mf->n; i++) {
-        const pt_vec3 *p = &mf->pt[order[i]].pos, *q = &mf->pt[order[(i + 1) % mf->n]].pos;
-        a += p->x * q->z - q->x * p->z;
+        cur = next;
+    } while (cur != start && nh <= PT_MANIFOLD_MAX);
+    double area = 0;
+    for (int i = 0; i < nh; i++) {
+        const pt_vec3 *p = &mf->pt[hull[i]].pos, *q = &mf->pt[hull[(i + 1) % nh]].pos;
+        area += p->x * q->z - q->x * p->z;
     }
-    return 0.5 * fabs(a);
+    return 0.5 * fabs(area);
 }
 
-/* A box rests on its four bottom corners, on coarse triangles (corners inside them) and on fine
- * ones (floor vertices inside the box). */
+/* A box rests on its four bottom corners on coarse triangles (corners inside them), and on fine
+ * ones on points spread over its footprint (floor vertices inside the box). */
 static void box_on_floor_four_corners(void)
 {
     double hx = 0.03, hy = 0.02, hz = 0.04, depth = 1e-3;
@@ -92,10 +93,11 @@ static void box_on_floor_four_corners(void)
         CHECK_EQ_INT(fine ? ptu_trimesh_grid(&m, 100, 100, 1.0, 1.0) : ptu_trimesh_grid(&m, 2, 2, 1.0, 1.0), 0);
         CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
         pt_quat yaw = ptu_q_axis_angle(ptu_v3(0, 1, 0), 30 * PT_DEG);
-        pt_convex_pose c = {&s, ptu_v3(0.0123, hy - depth, -0.0071), yaw};
+        pt_convex_pose c = {&s, ptu_v3(0.2123, hy - depth, 0.1929), yaw, 0}; /* no floor vertex under it */
         pt_manifold mf;
         collide(&c, &m, &b, &mf);
-        CHECK_EQ_INT(mf.n, 4);
+        if (fine) CHECK_MSG(mf.n >= 4, "%d points", mf.n);
+        else CHECK_EQ_INT(mf.n, 4);
         for (int i = 0; i < mf.n; i++) {
             CHECK_NEAR(mf.pt[i].depth, depth, 1e-12);
             CHECK_NEAR(mf.pt[i].normal.y, 1.0, 1e-12);
@@ -103,8 +105,8 @@ static void box_on_floor_four_corners(void)
         double footprint = 4 * hx * hz;
         /* On the fine floor the points are clusters averaged over the 1 cm merge radius, one grid
          * spacing, so they sit up to a spacing inside the corners. */
-        if (fine) CHECK_MSG(quad_area(&mf) > 0.5 * footprint, "area %g of %g", quad_area(&mf), footprint);
-        else CHECK_NEAR(quad_area(&mf), footprint, 1e-12);
+        if (fine) CHECK_MSG(hull_area(&mf) > 0.5 * footprint, "area %g of %g", hull_area(&mf), footprint);
+        else CHECK_NEAR(hull_area(&mf), footprint, 1e-12);
         ptu_bvh_free(&b);
         ptu_trimesh_free(&m);
     }
@@ -118,7 +120,7 @@ static void capsule_lying_on_floor(void)
     CHECK_EQ_INT(ptu_trimesh_grid(&m, 7, 7, 1.0, 1.0), 0);
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
     pt_convex s = {.type = PTT_CONVEX_CAPSULE, .size = {0.02, 0.06}};
-    pt_convex_pose c = {&s, ptu_v3(0.01, 0.02 - 5e-4, 0.02), ptu_q_axis_angle(ptu_v3(0, 0, 1), PT_PI / 2)};
+    pt_convex_pose c = {&s, ptu_v3(0.01, 0.02 - 5e-4, 0.02), ptu_q_axis_angle(ptu_v3(0, 0, 1), PT_PI / 2), 0};
     pt_manifold mf;
     collide(&c, &m, &b, &mf);
     CHECK_EQ_INT(mf.n, 2);
@@ -141,7 +143,7 @@ static void tilted_ellipsoid_on_floor(void)
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
     pt_convex s = {.type = PTT_CONVEX_ELLIPSOID, .size = {0.045, 0.065, 0.055}};
     pt_quat q = ptu_q_normalize(ptu_q_mul(ptu_q_axis_angle(ptu_v3(0, 0, 1), 0.4), ptu_q_axis_angle(ptu_v3(1, 0, 0), 0.3)));
-    pt_convex_pose c = {&s, ptu_v3(0.013, 0, 0.021), q};
+    pt_convex_pose c = {&s, ptu_v3(0.013, 0, 0.021), q, 0};
     double lo[3], hi[3];
     ptu_convex_aabb(&c, lo, hi);
     c.pos.y = -lo[1] - 2e-3; /* the lowest point 2 mm below the floor */
@@ -169,7 +171,7 @@ static void sphere_on_sharp_edge(void)
     pt_convex s = {.type = PTT_CONVEX_SPHERE, .size = {0.02}};
     double depth = 1e-3;
     pt_vec3 dir = ptu_v3_normalize(ptu_v3(1, 1, 0));
-    pt_convex_pose c = {&s, ptu_v3_madd(ptu_v3(a, a, 0.01), dir, 0.02 - depth), ptu_q_identity()};
+    pt_convex_pose c = {&s, ptu_v3_madd(ptu_v3(a, a, 0.01), dir, 0.02 - depth), ptu_q_identity(), 0};
     pt_manifold mf;
     collide(&c, &m, &b, &mf);
     CHECK_EQ_INT(mf.n, 1);
@@ -186,7 +188,7 @@ static void hull_support_and_box(void)
     pt_convex s = {.type = PTT_CONVEX_HULL, .npoint = 6, .point = pts};
     char err[128];
     CHECK_EQ_INT(ptu_convex_check(&s, err, sizeof err), 0);
-    pt_convex_pose c = {&s, ptu_v3(1, 2, 3), ptu_q_axis_angle(ptu_v3(0, 0, 1), PT_PI / 2)};
+    pt_convex_pose c = {&s, ptu_v3(1, 2, 3), ptu_q_axis_angle(ptu_v3(0, 0, 1), PT_PI / 2), 0};
     pt_vec3 p = ptu_convex_support(&c, ptu_v3(1, 0, 0));
     CHECK_NEAR(p.x, 1.05, 1e-12); /* body +y turned onto world +x */
     double lo[3], hi[3];
@@ -209,7 +211,7 @@ static void truncation_reported(void)
     CHECK_EQ_INT(ptu_trimesh_grid(&m, 100, 100, 1.0, 1.0), 0);
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
     pt_convex s = {.type = PTT_CONVEX_SPHERE, .size = {0.1}};
-    pt_convex_pose c = {&s, ptu_v3(0, 0.09, 0), ptu_q_identity()};
+    pt_convex_pose c = {&s, ptu_v3(0, 0.09, 0), ptu_q_identity(), 0};
     int trunc = 0;
     int n = ptu_collide_convex_mesh(&c, &m, &b, cand, 8, raw, RAW, &trunc);
     CHECK(trunc == 1 && n <= 8);
@@ -219,6 +221,32 @@ static void truncation_reported(void)
     ptu_trimesh_free(&m);
 }
 
+/* Grown by a margin, a body short of the floor yields a contact of negative depth: the gap. */
+static void margin_gives_the_gap(void)
+{
+    pt_trimesh m;
+    pt_bvh b;
+    CHECK_EQ_INT(ptu_trimesh_grid(&m, 10, 10, 1.0, 1.0), 0);
+    CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
+    pt_convex s = {.type = PTT_CONVEX_SPHERE, .size = {0.05}};
+    pt_convex_pose c = {&s, ptu_v3(0.031, 0.05 + 1e-3, 0.047), ptu_q_identity(), 2e-3};
+    pt_manifold mf;
+    collide(&c, &m, &b, &mf);
+    CHECK_EQ_INT(mf.n, 1);
+    CHECK_NEAR(mf.pt[0].depth, -1e-3, 1e-12);
+    CHECK_NEAR(mf.pt[0].pos.y, 0.5e-3, 1e-12);
+    pt_convex bx = {.type = PTT_CONVEX_BOX, .size = {0.03, 0.02, 0.04}};
+    pt_convex_pose cb = {&bx, ptu_v3(0.031, 0.02 + 1e-3, 0.047), ptu_q_identity(), 2e-3};
+    collide(&cb, &m, &b, &mf);
+    CHECK_EQ_INT(mf.n, 4);
+    for (int i = 0; i < mf.n; i++) CHECK_NEAR(mf.pt[i].depth, -1e-3, 1e-12);
+    /* Beyond the margin: nothing. */
+    c.margin = 0.5e-3;
+    CHECK_EQ_INT(ptu_collide_convex_mesh(&c, &m, &b, cand, CAND, raw, RAW, NULL), 0);
+    ptu_bvh_free(&b);
+    ptu_trimesh_free(&m);
+}
+
 CHECK_MAIN("contact_narrow", CASE(sphere_anywhere_on_floor), CASE(box_on_floor_four_corners), CASE(capsule_lying_on_floor),
            CASE(tilted_ellipsoid_on_floor), CASE(sphere_on_sharp_edge), CASE(hull_support_and_box),
-           CASE(truncation_reported))
+           CASE(truncation_reported), CASE(margin_gives_the_gap))
