@@ -6,6 +6,8 @@
  *                                             over that with one viewer, measured side by side:
  *                                             the N viewers alternate between watching the sim and
  *                                             watching a paused second session (no frames)
+ *   stream.net_cpu_us_per_frame.<N>_viewers   CPU time of partusd's network thread per frame
+ *                                             delivered to a viewer (independent of other load)
  * Scenarios measured: neck_bench, and labour when assets/scenarios/labour.json exists. */
 #include "partus/proto.h"
 
@@ -181,6 +183,29 @@ static json_t *call(const char *op, const char *args, double *rtt_ms)
     return json_object_get(last_reply, "result");
 }
 
+/* CPU seconds (user + system) a thread of a process has used. */
+static double thread_cpu_s(pid_t pid, pid_t tid)
+{
+    char path[64], buf[1024];
+    snprintf(path, sizeof path, "/proc/%d/task/%d/stat", (int)pid, (int)tid);
+    FILE *f = fopen(path, "r");
+    if (!f) return 0;
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = 0;
+    const char *p = strrchr(buf, ')'); /* fields after the command name; utime is field 14 */
+    unsigned long long ut = 0, st = 0;
+    if (!p || sscanf(p + 2, "%*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %llu %llu", &ut, &st) != 2) return 0;
+    return (double)(ut + st) / (double)sysconf(_SC_CLK_TCK);
+}
+
+static uint64_t frames_received(void)
+{
+    uint64_t n = 0;
+    for (int i = 0; i < nconns; i++) n += conns[i]->frames;
+    return n;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -303,16 +328,22 @@ int main(void)
     for (int k = 0; k < 3; k++) {
         add_viewers(port, "bench-viewer-token", counts[k] - 1 - nconns);
         int n = nconns;
-        double with_n[2], with_1[2];
+        double with_n[2], with_1[2], cpu = 0;
+        uint64_t frames = 0;
         for (int round = 0; round < 2; round++) {
             for (int i = 0; i < nconns; i++) send_text(conns[i], "{\"id\":1,\"op\":\"subscribe\",\"args\":{\"session\":1}}");
+            double c0 = thread_cpu_s(pid, pid);
+            uint64_t f0 = frames_received();
             with_n[round] = rtf(1);
+            cpu += thread_cpu_s(pid, pid) - c0;
+            frames += frames_received() - f0;
             for (int i = 0; i < nconns; i++)
                 send_text(conns[i], "{\"id\":1,\"op\":\"subscribe\",\"args\":{\"session\":%u}}", park);
             with_1[round] = rtf(1);
         }
         double ratio = (with_n[0] + with_n[1]) / (with_1[0] + with_1[1]);
         printf("stream.rtf_ratio.%d_viewers %.4f\n", counts[k], ratio);
+        if (frames) printf("stream.net_cpu_us_per_frame.%d_viewers %.2f\n", counts[k], 1e6 * cpu / (double)frames);
         fflush(stdout);
         fprintf(stderr, "stream_bench: %d viewers: flat-out rtf %.1f %.1f, with one viewer %.1f %.1f\n", n + 1,
                 with_n[0], with_n[1], with_1[0], with_1[1]);
