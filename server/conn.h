@@ -8,7 +8,6 @@
 
 enum { PD_FIELD_POSES = 1, PD_FIELD_METRICS = 2, PD_FIELD_ALL = 3 };
 #define PD_CLOSE_TOO_SLOW 4001
-#define PD_CLOSE_SESSION_GONE 4002
 
 struct pd_conn {
     pd_conn *prev, *next;

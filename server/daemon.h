@@ -21,7 +21,6 @@ typedef struct {
     pd_conn *conns;           /* every open partus.v1 connection */
     uint64_t next_conn_id;
     int nconns;
-    int replay;               /* serving a recording: every session is read-only */
     double started;           /* monotonic s */
 } pd_daemon;
 

@@ -2,7 +2,7 @@
 
 #include <stdlib.h>
 
-pd_frame *pd_frame_new(ptp_packed *pk, uint64_t seq, double sim_time)
+pd_frame *pd_frame_new(ptp_packed *pk)
 {
     pd_frame *f = malloc(sizeof *f);
     if (!f) {
@@ -11,8 +11,6 @@ pd_frame *pd_frame_new(ptp_packed *pk, uint64_t seq, double sim_time)
     }
     f->refs = 1;
     f->pk = *pk;
-    f->seq = seq;
-    f->sim_time = sim_time;
     return f;
 }
 

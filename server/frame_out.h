@@ -7,12 +7,10 @@
 typedef struct {
     int refs;
     ptp_packed pk;  /* messages with LWS_PRE headroom */
-    uint64_t seq;
-    double sim_time;
 } pd_frame;
 
 /* Takes ownership of pk. NULL when out of memory (pk is then freed). */
-pd_frame *pd_frame_new(ptp_packed *pk, uint64_t seq, double sim_time);
+pd_frame *pd_frame_new(ptp_packed *pk);
 pd_frame *pd_frame_ref(pd_frame *f);
 void pd_frame_unref(pd_frame *f);
 

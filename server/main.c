@@ -142,7 +142,6 @@ int main(int argc, char **argv)
 
     int nstart = 0;
     if (replay) {
-        pd.replay = 1;
         pd_session *s = pd_add_session("replay", 0, err, sizeof err);
         if (s) {
             snprintf(s->replay_path, sizeof s->replay_path, "%s", replay);

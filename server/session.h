@@ -85,7 +85,6 @@ typedef struct pd_session {
     json_t *load_id;
     pd_frame *latest[4];      /* latest encoded frame per field mask (viewers' subscriptions) */
     uint64_t latest_seq[4];
-    double latest_time;
     int nviewers;
     struct pd_record *rec;
     int reaped;               /* to be removed after this service pass */

@@ -62,7 +62,7 @@ static pd_frame *frame_for(pd_session *s, int fields)
     ptp_packed pk;
     if (ptp_pack(&meta, payload.data, payload.len, pd.cfg.zlib_level, LWS_PRE, &pk) != 0) goto fail;
     ptp_buf_free(&payload);
-    pd_frame *f = pd_frame_new(&pk, s->encoded_seq, s->net_time);
+    pd_frame *f = pd_frame_new(&pk);
     if (!f) return NULL;
     atomic_fetch_add(&pd_stat.frames_encoded, 1);
     pd_frame_unref(s->latest[k]);
@@ -197,7 +197,7 @@ static void service_session(pd_session *s)
     }
     if (!new_frame) return;
     if (has_packed) {
-        pd_frame *f = pd_frame_new(&packed, s->encoded_seq, s->net_time);
+        pd_frame *f = pd_frame_new(&packed);
         for (int k = 0; k < 4; k++) {
             pd_frame_unref(s->latest[k]);
             s->latest[k] = pd_frame_ref(f);

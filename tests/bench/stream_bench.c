@@ -6,6 +6,8 @@
  *                                             over that with one viewer, measured side by side:
  *                                             the N viewers alternate between watching the sim and
  *                                             watching a paused second session (no frames)
+ *   stream.rtf_realtime.500_viewers           achieved real-time factor at time scale 1 while
+ *                                             500 viewers watch (1 = it keeps real time)
  *   stream.net_cpu_us_per_frame.<N>_viewers   CPU time of partusd's network thread per frame
  *                                             delivered to a viewer (independent of other load)
  * Scenarios measured: neck_bench, and labour when assets/scenarios/labour.json exists. */
@@ -348,6 +350,9 @@ int main(void)
         fprintf(stderr, "stream_bench: %d viewers: flat-out rtf %.1f %.1f, with one viewer %.1f %.1f\n", n + 1,
                 with_n[0], with_n[1], with_1[0], with_1[1]);
     }
+    call("set_param", "{\"path\":\"time_scale\",\"value\":1}", NULL);
+    for (int i = 0; i < nconns; i++) send_text(conns[i], "{\"id\":1,\"op\":\"subscribe\",\"args\":{\"session\":1}}");
+    printf("stream.rtf_realtime.%d_viewers %.4f\n", nconns + 1, rtf(1));
 
     lws_context_destroy(ctx);
     kill(pid, SIGTERM);
