@@ -3,6 +3,11 @@
 set -u
 root=${PARTUS_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
 build=${PARTUS_BUILD:-$root/build}
+# node gained a WebSocket client in 20.10 (behind --experimental-websocket); older ones cannot run this
+if ! node --experimental-websocket --no-warnings -e 'process.exit(typeof WebSocket === "function" ? 0 : 1)' 2>/dev/null; then
+  echo "SKIP server_js: node $(node --version 2>/dev/null) has no WebSocket client"
+  exit 0
+fi
 dir=$(mktemp -d -p "${TMPDIR:-/tmp}")
 trap 'kill "$pid" 2>/dev/null; rm -rf "$dir"' EXIT
 cat >"$dir/partusd.json" <<JSON
