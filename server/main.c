@@ -89,7 +89,8 @@ int main(int argc, char **argv)
     char err[2048];
     pd_config_defaults(&pd.cfg);
     if (config && pd_config_load(&pd.cfg, config, err, sizeof err) < 0) {
-        fprintf(stderr, "partusd: %s\n", err);
+        /* the file, then the key and the reason */
+        fprintf(stderr, "partusd: %s: %s\n", config, err);
         return 2;
     }
     if (port >= 0) pd.cfg.port = port;

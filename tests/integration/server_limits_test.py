@@ -132,7 +132,7 @@ async def bad_config_is_refused():
             pass
         rc = d.proc.wait(10)
         log = open(d.log.name).read()
-        assert rc == 2 and word in log, (rc, log)
+        assert rc == 2 and word in log and d.config_path in log, (rc, log)
 
 
 run_cases("server_limits", [malformed_json_and_envelopes, oversized_message_closes_1009,
