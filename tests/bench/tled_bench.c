@@ -10,12 +10,21 @@
 #include <string.h>
 #include <time.h>
 
-static double now(void)
+static double clock_s(clockid_t id)
 {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(id, &t);
     return t.tv_sec + 1e-9 * t.tv_nsec;
 }
+
+static double now(void) { return clock_s(CLOCK_MONOTONIC); }
+
+typedef struct {
+    double wall_rate; /* element updates per second of wall time, best run */
+    double cpu_rate;  /* per second of process CPU time (all threads), best run */
+    double cpu_share; /* CPU time / (wall time x threads) in the best run: below ~0.9 other load
+                       * on the machine took the cores and the wall rates understate the kernel */
+} rate;
 
 /* The thesis cube: base fixed, 491 N on the top face. */
 static int cube(int n, pt_tetmesh *mesh, pt_tled_model *m)
@@ -40,7 +49,7 @@ static int cube(int n, pt_tetmesh *mesh, pt_tled_model *m)
 }
 
 /* Element updates per second over whole substeps (elements, gather and nodal update). */
-static double throughput(const pt_tled_model *m, int threads)
+static rate throughput(const pt_tled_model *m, int threads)
 {
     omp_set_num_threads(threads);
     pt_tled_state s;
@@ -48,13 +57,19 @@ static double throughput(const pt_tled_model *m, int threads)
     pt_tled_state_init(m, &s);
     pt_tled_scratch_init(m, &w, &s);
     for (int k = 0; k < 20; k++) pt_tled_advance(m, &s, &w, m->dt_stable);
-    int steps = (int)fmax(50, 1.5e7 / m->nelem);
-    double best = 0;
-    for (int rep = 0; rep < 3; rep++) {
-        double t0 = now();
+    /* Best of several short runs: the least disturbed by other load on the machine. */
+    int steps = (int)fmax(20, 3e6 / m->nelem);
+    rate best = {0, 0, 0};
+    for (int rep = 0; rep < 9; rep++) {
+        double t0 = now(), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
         for (int k = 0; k < steps; k++) pt_tled_advance(m, &s, &w, m->dt_stable);
-        double t = now() - t0;
-        best = fmax(best, (double)m->nelem * steps / t);
+        double t = now() - t0, c = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
+        double updates = (double)m->nelem * steps;
+        if (updates / t > best.wall_rate) {
+            best.wall_rate = updates / t;
+            best.cpu_share = c / (t * threads);
+        }
+        best.cpu_rate = fmax(best.cpu_rate, updates / c);
     }
     pt_tled_scratch_free(&w);
     pt_tled_state_free(&s);
@@ -81,7 +96,7 @@ int main(void)
 {
     const int cells[3] = {10, 16, 25};
     const char *names[3] = {"5k", "20k", "80k"};
-    double ups[3][2];
+    rate ups[3][2];
     int saved = omp_get_max_threads();
     for (int c = 0; c < 3; c++) {
         pt_tetmesh mesh;
@@ -89,7 +104,9 @@ int main(void)
         if (cube(cells[c], &mesh, &m) != 0) return 1;
         for (int t = 0; t < 2; t++) {
             ups[c][t] = throughput(&m, t + 1);
-            printf("tled.elem_updates_per_s.%s.t%d %.0f\n", names[c], t + 1, ups[c][t]);
+            printf("tled.elem_updates_per_s.%s.t%d %.0f\n", names[c], t + 1, ups[c][t].wall_rate);
+            printf("tled.cpu_share.%s.t%d %.3f\n", names[c], t + 1, ups[c][t].cpu_share);
+            if (t == 0) printf("tled.elem_updates_per_cpu_s.%s.t1 %.0f\n", names[c], ups[c][t].cpu_rate);
         }
         if (c == 1) {
             omp_set_num_threads(saved);
@@ -108,10 +125,11 @@ int main(void)
         pt_tled_model_free(&m);
         pt_tetmesh_free(&mesh);
     }
-    /* Counted from tled_forces.c, per element: deformation gradient 3 x 3 differences + 27 mul
-     * + 27 add = 63; det 14; cube root 3 x 9 + 5 = 32; C 30; C^-1 19 + 2; stress 14; P = X S 45;
-     * forces 3 x 15 + 9 = 54; gather 12 adds; update ~ 0.2 nodes x 3 x 8 = 5: 290 in all. */
-    const double flops = 290;
+    /* Counted from tled_forces.c and tled_step.c, per element: deformation gradient 9 differences
+     * + 27 mul + 27 add = 63; det 14; cube root (3 Halley steps) and J^-2/3 29; C 30; C^-1 26;
+     * stress 20; P = X S 45; forces 3 x 18 = 54; gather 12; nodal update 24 per node x ~0.2 nodes
+     * per element = 5: 298 in all. */
+    const double flops = 298;
     /* Bytes that must cross the memory hierarchy per element update: connectivity 16, gradients
      * 72, volume 8, element forces written and read back 192, gather slots 16, plus the nodal
      * arrays (u, u_prev, f_int and the rollback copy read and written, loads, masks, masses:
@@ -119,8 +137,9 @@ int main(void)
     const double bytes = 16 + 72 + 8 + 192 + 16 + 0.2 * 230;
     printf("tled.flops_per_elem %.0f\n", flops);
     printf("tled.bytes_per_elem %.0f\n", bytes);
-    printf("tled.peak_fraction %.4f\n", flops * ups[1][0] / peak_flops_one_core());
-    printf("tled.speedup_t2 %.3f\n", ups[1][1] / ups[1][0]);
-    printf("tled.cost_ratio_80k_over_5k %.3f\n", ups[0][0] / ups[2][0]);
+    /* From the single-thread CPU-time rate of the 20k cube, which other load cannot dilute. */
+    printf("tled.peak_fraction %.4f\n", flops * ups[1][0].cpu_rate / peak_flops_one_core());
+    printf("tled.speedup_t2 %.3f\n", ups[1][1].wall_rate / ups[1][0].wall_rate);
+    printf("tled.cost_ratio_80k_over_5k %.3f\n", ups[0][0].cpu_rate / ups[2][0].cpu_rate);
     return 0;
 }

@@ -9,7 +9,14 @@
  *                   derivatives and volumes, lumped masses, boundary conditions, time steps;
  *   pt_tled_state   the integration state: displacements at t and t - h, inputs, counters;
  *   pt_tled_scratch preallocated work arrays; pt_tled_advance allocates nothing.
- * Units are SI throughout (m, kg, s, N, Pa). */
+ * Units are SI throughout (m, kg, s, N, Pa).
+ *
+ * Embedding in an engine: the integration state is u, u_prev (nnode x 3 each) plus h, time,
+ * steps, warnings and load_scale; f_ext is an input written before each advance (contact
+ * reactions), and everything in pt_tled_scratch is recomputable. A snapshot is therefore a copy
+ * of the state fields; after a restore the next advance re-validates the state and refreshes the
+ * rollback copy. Contact by node projection writes s->u (and s->u_prev to keep the velocity)
+ * between advances; tissue reaction forces on a rigid body are -f_ext of the projected nodes. */
 #ifndef PARTUS_TLED_H
 #define PARTUS_TLED_H
 
@@ -136,7 +143,8 @@ void pt_tled_state_free(pt_tled_state *s);
 int pt_tled_scratch_init(const pt_tled_model *m, pt_tled_scratch *w, const pt_tled_state *s);
 void pt_tled_scratch_free(pt_tled_scratch *w);
 
-/* Advances the state by dt (s) in ceil(dt / dt_stable) equal substeps. Returns 0, or 1 when an
+/* Advances the state by dt (s) in ceil(dt / dt_stable) equal substeps, one OpenMP team for all
+ * of them (a single thread below parallel_min_elems). Returns 0, or 1 when an
  * element inverted (J <= min_jacobian) or a value became non-finite: then the state returns to
  * the last good one (the start of this advance, or of the previous one when the starting state
  * itself is bad) and warnings counts it. -1 for dt <= 0. No allocation, no I/O. */
