@@ -2,6 +2,7 @@
  * the tangent against finite differences, thread-count determinism, rollback on inversion. */
 #include "check.h"
 #include "partus/tled.h"
+#include "spec_tissue.h"
 
 #include <math.h>
 #include <omp.h>
@@ -454,7 +455,57 @@ static void implicit_steps_settle_on_static(void)
     pt_tetmesh_free(&mesh);
 }
 
+/* A scenario's tissue entry: a box fixed below a plane builds into a model; bad entries name
+ * their JSON paths, all at once. */
+static void scenario_tissue(void)
+{
+    const char *good = "{\"name\": \"floor\", \"box\": {\"lo_m\": [0, 0, 0], \"hi_m\": [0.04, 0.01, 0.03],"
+                       " \"cells\": [4, 2, 3], \"split\": 6}, \"shear_pa\": 50000, \"damping_per_s\": 10,"
+                       " \"fix_plane\": {\"normal\": [0, -1, 0], \"offset_m\": -0.005}}";
+    json_error_t je;
+    json_t *o = json_loads(good, 0, &je);
+    CHECK(o != NULL);
+    char buf[1024] = "";
+    spec_errors e = {buf, sizeof buf, 0, 0};
+    spec_tissue t;
+    spec_read_tissue(o, "tissues[0]", &t, &e);
+    CHECK_MSG(e.count == 0, "%s", buf);
+    pt_tetmesh mesh;
+    pt_tled_model m;
+    char err[512];
+    CHECK_MSG(tissue_build(&t, &mesh, &m, err, sizeof err) == 0, "%s", err);
+    CHECK_EQ_INT(m.nelem, 4 * 2 * 3 * 6);
+    CHECK_NEAR(m.material.shear, 50000, 0);
+    CHECK_NEAR(m.damping, 10, 0);
+    int nfixed = 0;
+    for (int n = 0; n < m.nnode; n++) nfixed += m.dmask[n] == 7;
+    /* -y <= -0.005: the nodes at y = 0.005 and 0.01, two of the three layers. */
+    CHECK_EQ_INT(nfixed, 2 * 5 * 4);
+    pt_tled_model_free(&m);
+    pt_tetmesh_free(&mesh);
+    json_decref(o);
+
+    const char *bad = "{\"box\": {\"lo_m\": [0, 0, 0], \"hi_m\": [0.04, 0, 0.03], \"cells\": [0, 2, 2.5]},"
+                      " \"mesh\": \"x.msh\", \"shear_pa\": -3, \"fix_distance_m\": 0.01, \"colour\": 1}";
+    o = json_loads(bad, 0, &je);
+    e = (spec_errors){buf, sizeof buf, 0, 0};
+    spec_read_tissue(o, "tissues[1]", &t, &e);
+    const char *want[] = {"tissues[1].colour", "tissues[1].mesh: give exactly one", "tissues[1].box.cells",
+                          "tissues[1].box.hi_m", "tissues[1].shear_pa", "tissues[1].fix_distance_m"};
+    for (int k = 0; k < 6; k++) CHECK_MSG(strstr(buf, want[k]) != NULL, "errors lack %s:\n%s", want[k], buf);
+    json_decref(o);
+    /* A missing mesh file names the tissue and the file. */
+    o = json_loads("{\"name\": \"cervix\", \"mesh\": \"/nonexistent/cervix.msh\"}", 0, &je);
+    e = (spec_errors){buf, sizeof buf, 0, 0};
+    spec_read_tissue(o, "tissues[2]", &t, &e);
+    CHECK_EQ_INT(e.count, 0);
+    CHECK(tissue_build(&t, &mesh, &m, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "tissue 'cervix': /nonexistent/cervix.msh") != NULL, "message: %s", err);
+    CHECK(m.x0 == NULL && mesh.node == NULL);
+    json_decref(o);
+}
+
 CHECK_MAIN("tled", CASE(compile_precomputes), CASE(rejects_bad_input), CASE(rigid_motion_is_force_free),
            CASE(tangent_matches_finite_differences), CASE(threads_bit_identical), CASE(substeps_follow_critical_step),
            CASE(inversion_rolls_back), CASE(mass_scaling_reports_factor), CASE(boundary_conditions),
-           CASE(implicit_steps_settle_on_static))
+           CASE(implicit_steps_settle_on_static), CASE(scenario_tissue))

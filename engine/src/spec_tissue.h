@@ -1,0 +1,41 @@
+/* A soft tissue as a scenario describes it, and building its TLED model. The scenario's
+ * "tissues" array holds objects like
+ *   {"name": "pelvic_floor", "mesh": "assets/pf.msh"            (or "box": {...} below),
+ *    "density_kg_m3": 1000, "bulk_pa": 1e6, "shear_pa": 66e3, "damping_per_s": 0,
+ *    "safety": 0.9, "target_dt_s": 0,
+ *    "fix_plane": {"normal": [0, 1, 0], "offset_m": 0},          nodes with n . x <= offset
+ *    "fix_surface": "bone.stl", "fix_distance_m": 0.002}        nodes near a bone surface
+ * with "box": {"lo_m": [x, y, z], "hi_m": [x, y, z], "cells": [nx, ny, nz], "split": 5 or 6}. */
+#ifndef PARTUS_SPEC_TISSUE_H
+#define PARTUS_SPEC_TISSUE_H
+
+#include <jansson.h>
+
+#include "partus/tled.h"
+#include "spec_read.h"
+
+typedef struct {
+    char name[32];
+    char mesh_file[256];   /* "" when the mesh is the generated box */
+    double box_lo[3], box_hi[3]; /* m */
+    int cells[3];
+    int split;             /* 5 or 6 */
+    pt_tled_material material;
+    double damping;        /* 1/s */
+    double safety;
+    double target_dt;      /* s, 0: no mass scaling */
+    int has_fix_plane;
+    double fix_normal[3];  /* unit */
+    double fix_offset;     /* m */
+    char fix_surface[256]; /* "" for none */
+    double fix_distance;   /* m */
+} spec_tissue;
+
+/* Reads one tissue object at path (e.g. "tissues[0]"); problems go to e, each naming its path. */
+void spec_read_tissue(json_t *o, const char *path, spec_tissue *t, spec_errors *e);
+
+/* Loads or generates the mesh and compiles the model (both owned by the caller afterwards).
+ * Returns 0, or -1 with a message naming the tissue. */
+int tissue_build(const spec_tissue *t, pt_tetmesh *mesh, pt_tled_model *m, char *err, size_t errsz);
+
+#endif
