@@ -220,7 +220,7 @@ int pt_tled_compile(const pt_tetmesh *mesh, const pt_tled_def *def, pt_tled_mode
     }
     memcpy(fill, m->slot_ptr, (size_t)m->nnode * sizeof *fill);
     for (int e = 0; e < ne; e++)
-        for (int a = 0; a < 4; a++) m->slot[fill[mesh->elem[4 * e + a]]++] = 3 * a * ne + e;
+        for (int a = 0; a < 4; a++) m->slot[fill[mesh->elem[4 * e + a]]++] = 3 * (a * ne + e);
     free(fill);
     if (ptu_tled_compile_bc(m, def, err, errsz) != 0) {
         pt_tled_model_free(m);

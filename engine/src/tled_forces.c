@@ -113,18 +113,18 @@ element_block(const pt_tled_model *m, const double *restrict u, double *restrict
         double fx = P00 * gx + P01 * gy + P02 * gz;                                              \
         double fy = P10 * gx + P11 * gy + P12 * gz;                                              \
         double fz = P20 * gx + P21 * gy + P22 * gz;                                              \
-        fe[(3 * (c)) * ne + e] = fx;                                                             \
-        fe[(3 * (c) + 1) * ne + e] = fy;                                                         \
-        fe[(3 * (c) + 2) * ne + e] = fz;                                                         \
+        fe[3 * ((c) * ne + e)] = fx;                                                             \
+        fe[3 * ((c) * ne + e) + 1] = fy;                                                         \
+        fe[3 * ((c) * ne + e) + 2] = fz;                                                         \
         sx += fx, sy += fy, sz += fz;                                                            \
     } while (0)
         PT_TLED_FORCE(0);
         PT_TLED_FORCE(1);
         PT_TLED_FORCE(2);
 #undef PT_TLED_FORCE
-        fe[9 * ne + e] = -sx;
-        fe[10 * ne + e] = -sy;
-        fe[11 * ne + e] = -sz;
+        fe[3 * (3 * ne + e)] = -sx;
+        fe[3 * (3 * ne + e) + 1] = -sy;
+        fe[3 * (3 * ne + e) + 2] = -sz;
     }
     return bad;
 }
@@ -149,13 +149,12 @@ void ptu_tled_elements(const pt_tled_model *m, const double *u, double *fe, int 
 
 void ptu_tled_gather(const pt_tled_model *m, const double *fe, int n, double f[3])
 {
-    const int ne = m->nelem;
     double fx = 0, fy = 0, fz = 0;
     for (int s = m->slot_ptr[n]; s < m->slot_ptr[n + 1]; s++) {
         int o = m->slot[s];
         fx += fe[o];
-        fy += fe[o + ne];
-        fz += fe[o + 2 * ne];
+        fy += fe[o + 1];
+        fz += fe[o + 2];
     }
     f[0] = fx, f[1] = fy, f[2] = fz;
 }

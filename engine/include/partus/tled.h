@@ -101,7 +101,7 @@ typedef struct {
     double mass_scale;   /* density factor applied to reach target_dt (1: none) */
     double dt_stable;    /* largest substep pt_tled_advance takes: safety * dt_bound * sqrt(mass_scale), s */
     /* Nodal gather: the element slots of node n are slot[slot_ptr[n] .. slot_ptr[n+1]-1],
-     * ascending; a slot is the offset 3*a*nelem + e of its x force in pt_tled_scratch.fe. */
+     * ascending; a slot is the offset 3 (a nelem + e) of its x force in pt_tled_scratch.fe. */
     int *slot_ptr;       /* nnode + 1 */
     int *slot;           /* 4 nelem */
     unsigned char *dmask; /* nnode, Dirichlet component mask (fixed nodes: 7) */
@@ -122,7 +122,9 @@ typedef struct {
 } pt_tled_state;
 
 typedef struct {
-    double *fe;     /* 4 x 3 x nelem, element nodal forces: corner a, component i at (3a + i)*nelem + e */
+    /* 4 x nelem x 3, element nodal forces: corner a of element e, component i at 3 (a nelem + e) + i
+     * (a slot's three components share a cache line for the gather) */
+    double *fe;
     double *f_int;  /* nnode x 3, internal nodal forces of the last evaluation, N */
     /* The last state known good, restored on rollback. */
     double *good_u, *good_u_prev; /* nnode x 3 */
@@ -151,7 +153,7 @@ void pt_tled_scratch_free(pt_tled_scratch *w);
 int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w, double dt);
 
 /* Internal nodal forces f_int (nnode x 3, N) for displacements u (nnode x 3), using fe
- * (4 x 3 x nelem) as work space. Returns the number of elements with J <= min_jacobian
+ * (12 nelem doubles, laid out as pt_tled_scratch.fe) as work space. Returns the number of elements with J <= min_jacobian
  * (or non-finite). OpenMP over elements, fixed-order gather. */
 int pt_tled_internal_forces(const pt_tled_model *m, const double *u, double *fe, double *f_int);
 
