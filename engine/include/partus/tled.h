@@ -152,9 +152,9 @@ void pt_tled_scratch_free(pt_tled_scratch *w);
  * itself is bad) and warnings counts it. -1 for dt <= 0. No allocation, no I/O. */
 int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w, double dt);
 
-/* Internal nodal forces f_int (nnode x 3, N) for displacements u (nnode x 3), using fe
- * (12 nelem doubles, laid out as pt_tled_scratch.fe) as work space. Returns the number of elements with J <= min_jacobian
- * (or non-finite). OpenMP over elements, fixed-order gather. */
+/* Internal nodal forces f_int (nnode x 3, N) for displacements u (nnode x 3), using fe (12 nelem
+ * doubles, laid out as pt_tled_scratch.fe) as work space. Returns the number of elements with
+ * J <= min_jacobian (or non-finite). OpenMP over elements, fixed-order gather. */
 int pt_tled_internal_forces(const pt_tled_model *m, const double *u, double *fe, double *f_int);
 
 /* Kinetic energy from the half-step velocity (u - u_prev)/h and strain energy at u, J. */
