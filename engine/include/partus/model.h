@@ -104,6 +104,7 @@ typedef struct pt_model {
     double *bushing_child_pos;   /* nbushing x 3, anchor in the child body frame, m */
     double *bushing_child_quat;  /* nbushing x 4 */
     double *bushing_rest_length; /* nbushing, m, child anchor along the parent anchor's +y */
+    int *bushing_release;   /* nbushing, enum ptt_event after which it exerts nothing, -1 = never */
     int *bushing_distance;  /* nbushing, 1 = translation is one spring on the anchor distance
                                (NM01, NM02), 0 = three springs on the anchor offset (bushing) */
 
@@ -130,6 +131,9 @@ typedef struct pt_model {
     double *param_default;  /* nslot */
     int *bushing_param_adr; /* nbushing, first index of the bushing's block in param */
     int *body_param_adr;    /* nbody, first of the body's two damping parameters in param */
+
+    struct pt_contact_model *contact; /* collision meshes and body pairs (engine/src/contact_model.h),
+                               NULL when the scenario has no contact section */
 
     size_t arena_size;      /* bytes of scratch that pt_step may use */
     unsigned long long layout_hash; /* identifies the state layout for snapshots */
