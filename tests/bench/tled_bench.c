@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 static double clock_s(clockid_t id)
 {
@@ -92,8 +93,16 @@ static double peak_flops_one_core(void)
     return mhz * 1e6 * lanes * 2 * 2;
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    (void)argc;
+    /* Waiting threads sleep instead of spinning: on a shared machine a spinning thread takes the
+     * core from the one it waits for, and two threads then run several times slower than one.
+     * The OpenMP runtime reads this at start-up, hence the re-exec. */
+    if (!getenv("OMP_WAIT_POLICY")) {
+        setenv("OMP_WAIT_POLICY", "passive", 1);
+        execv("/proc/self/exe", argv);
+    }
     const int cells[3] = {10, 16, 25};
     const char *names[3] = {"5k", "20k", "80k"};
     rate ups[3][2];
