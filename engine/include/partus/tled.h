@@ -9,7 +9,14 @@
  *                   derivatives and volumes, lumped masses, boundary conditions, time steps;
  *   pt_tled_state   the integration state: displacements at t and t - h, inputs, counters;
  *   pt_tled_scratch preallocated work arrays; pt_tled_advance allocates nothing.
- * Units are SI throughout (m, kg, s, N, Pa). */
+ * Units are SI throughout (m, kg, s, N, Pa).
+ *
+ * Embedding in an engine: the integration state is u, u_prev (nnode x 3 each) plus h, time,
+ * steps, warnings and load_scale; f_ext is an input written before each advance (contact
+ * reactions), and everything in pt_tled_scratch is recomputable. A snapshot is therefore a copy
+ * of the state fields; after a restore the next advance re-validates the state and refreshes the
+ * rollback copy. Contact by node projection writes s->u (and s->u_prev to keep the velocity)
+ * between advances; tissue reaction forces on a rigid body are -f_ext of the projected nodes. */
 #ifndef PARTUS_TLED_H
 #define PARTUS_TLED_H
 
@@ -94,7 +101,7 @@ typedef struct {
     double mass_scale;   /* density factor applied to reach target_dt (1: none) */
     double dt_stable;    /* largest substep pt_tled_advance takes: safety * dt_bound * sqrt(mass_scale), s */
     /* Nodal gather: the element slots of node n are slot[slot_ptr[n] .. slot_ptr[n+1]-1],
-     * ascending; a slot is the offset 3*a*nelem + e of its x force in pt_tled_scratch.fe. */
+     * ascending; a slot is the offset 3 (a nelem + e) of its x force in pt_tled_scratch.fe. */
     int *slot_ptr;       /* nnode + 1 */
     int *slot;           /* 4 nelem */
     unsigned char *dmask; /* nnode, Dirichlet component mask (fixed nodes: 7) */
@@ -115,7 +122,9 @@ typedef struct {
 } pt_tled_state;
 
 typedef struct {
-    double *fe;     /* 4 x 3 x nelem, element nodal forces: corner a, component i at (3a + i)*nelem + e */
+    /* 4 x nelem x 3, element nodal forces: corner a of element e, component i at 3 (a nelem + e) + i
+     * (a slot's three components share a cache line for the gather) */
+    double *fe;
     double *f_int;  /* nnode x 3, internal nodal forces of the last evaluation, N */
     /* The last state known good, restored on rollback. */
     double *good_u, *good_u_prev; /* nnode x 3 */
@@ -136,15 +145,16 @@ void pt_tled_state_free(pt_tled_state *s);
 int pt_tled_scratch_init(const pt_tled_model *m, pt_tled_scratch *w, const pt_tled_state *s);
 void pt_tled_scratch_free(pt_tled_scratch *w);
 
-/* Advances the state by dt (s) in ceil(dt / dt_stable) equal substeps. Returns 0, or 1 when an
+/* Advances the state by dt (s) in ceil(dt / dt_stable) equal substeps, one OpenMP team for all
+ * of them (a single thread below parallel_min_elems). Returns 0, or 1 when an
  * element inverted (J <= min_jacobian) or a value became non-finite: then the state returns to
  * the last good one (the start of this advance, or of the previous one when the starting state
  * itself is bad) and warnings counts it. -1 for dt <= 0. No allocation, no I/O. */
 int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w, double dt);
 
-/* Internal nodal forces f_int (nnode x 3, N) for displacements u (nnode x 3), using fe
- * (4 x 3 x nelem) as work space. Returns the number of elements with J <= min_jacobian
- * (or non-finite). OpenMP over elements, fixed-order gather. */
+/* Internal nodal forces f_int (nnode x 3, N) for displacements u (nnode x 3), using fe (12 nelem
+ * doubles, laid out as pt_tled_scratch.fe) as work space. Returns the number of elements with
+ * J <= min_jacobian (or non-finite). OpenMP over elements, fixed-order gather. */
 int pt_tled_internal_forces(const pt_tled_model *m, const double *u, double *fe, double *f_int);
 
 /* Kinetic energy from the half-step velocity (u - u_prev)/h and strain energy at u, J. */
