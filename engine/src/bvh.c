@@ -38,7 +38,7 @@ static double box_area(const box *b)
 }
 
 typedef struct {
-    const pt_trimesh *m;
+    const pt_cmesh *m;
     box *tbox;       /* per triangle */
     double *cent;    /* per triangle, 3 */
     pt_bvh *b;
@@ -138,7 +138,7 @@ static void build_node(builder *s, int node, int first, int count, int depth)
     n->count = 0;
 }
 
-int ptu_bvh_build(pt_bvh *b, const pt_trimesh *m, char *err, size_t errsz)
+int ptu_bvh_build(pt_bvh *b, const pt_cmesh *m, char *err, size_t errsz)
 {
     memset(b, 0, sizeof *b);
     int n = m->ntri;
@@ -179,7 +179,7 @@ static int overlaps(const pt_bvh_node *n, const double lo[3], const double hi[3]
            n->lo[2] <= hi[2] && n->hi[2] >= lo[2];
 }
 
-static int tri_overlaps(const pt_trimesh *m, int t, const double lo[3], const double hi[3])
+static int tri_overlaps(const pt_cmesh *m, int t, const double lo[3], const double hi[3])
 {
     const double *a = m->vert + 3 * m->tri[3 * t], *b = m->vert + 3 * m->tri[3 * t + 1], *c = m->vert + 3 * m->tri[3 * t + 2];
     for (int k = 0; k < 3; k++)
@@ -195,7 +195,7 @@ static int node_hit(const pt_bvh_node *n, const double lo[3], const double hi[3]
     return overlaps(n, lo, hi) && (!c || box_dist2(n, c) <= r2);
 }
 
-static int tri_near(const pt_trimesh *m, int t, const double *c, double r2)
+static int tri_near(const pt_cmesh *m, int t, const double *c, double r2)
 {
     int f;
     const int *v = m->tri + 3 * t;
@@ -206,7 +206,7 @@ static int tri_near(const pt_trimesh *m, int t, const double *c, double r2)
     return ptu_v3_dot(d, d) <= r2;
 }
 
-static int query(const pt_bvh *b, const pt_trimesh *m, const double lo[3], const double hi[3], const double *c,
+static int query(const pt_bvh *b, const pt_cmesh *m, const double lo[3], const double hi[3], const double *c,
                  double r2, int *out, int cap)
 {
     int stack[PT_BVH_MAX_DEPTH * 2], sp = 0, found = 0;
@@ -229,12 +229,12 @@ static int query(const pt_bvh *b, const pt_trimesh *m, const double lo[3], const
     return found;
 }
 
-int ptu_bvh_query(const pt_bvh *b, const pt_trimesh *m, const double lo[3], const double hi[3], int *out, int cap)
+int ptu_bvh_query(const pt_bvh *b, const pt_cmesh *m, const double lo[3], const double hi[3], int *out, int cap)
 {
     return query(b, m, lo, hi, NULL, 0, out, cap);
 }
 
-int ptu_bvh_query_bounded(const pt_bvh *b, const pt_trimesh *m, const double lo[3], const double hi[3],
+int ptu_bvh_query_bounded(const pt_bvh *b, const pt_cmesh *m, const double lo[3], const double hi[3],
                           const double center[3], double radius, int *out, int cap)
 {
     return query(b, m, lo, hi, center, radius * radius, out, cap);
@@ -274,7 +274,7 @@ static double box_dist2(const pt_bvh_node *n, const double p[3])
     return d2;
 }
 
-int ptu_bvh_closest(const pt_bvh *b, const pt_trimesh *m, const double p[3], double max_dist, pt_closest *out)
+int ptu_bvh_closest(const pt_bvh *b, const pt_cmesh *m, const double p[3], double max_dist, pt_closest *out)
 {
     int stack[PT_BVH_MAX_DEPTH * 2], sp = 0;
     double best = max_dist * max_dist;

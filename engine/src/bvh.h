@@ -34,20 +34,20 @@ typedef struct {
 enum { PT_FEATURE_FACE = 0, PT_FEATURE_EDGE0 = 1, PT_FEATURE_VERT0 = 4 };
 
 /* Builds the tree (binned surface-area heuristic). Returns 0, or -1 with a message in err. */
-int ptu_bvh_build(pt_bvh *b, const pt_trimesh *m, char *err, size_t errsz);
+int ptu_bvh_build(pt_bvh *b, const pt_cmesh *m, char *err, size_t errsz);
 void ptu_bvh_free(pt_bvh *b);
 
 /* Triangles of m whose boxes overlap the box [lo, hi] (mesh frame), in tree order. Writes at most
  * cap indices into out and returns how many overlap in all (more than cap: out is truncated). */
-int ptu_bvh_query(const pt_bvh *b, const pt_trimesh *m, const double lo[3], const double hi[3], int *out, int cap);
+int ptu_bvh_query(const pt_bvh *b, const pt_cmesh *m, const double lo[3], const double hi[3], int *out, int cap);
 
 /* The same, keeping only what also comes within radius of center: the box [lo, hi] and a
  * sphere that both bound a body prune more than either alone. */
-int ptu_bvh_query_bounded(const pt_bvh *b, const pt_trimesh *m, const double lo[3], const double hi[3],
+int ptu_bvh_query_bounded(const pt_bvh *b, const pt_cmesh *m, const double lo[3], const double hi[3],
                           const double center[3], double radius, int *out, int cap);
 
 /* Closest point on the mesh to p within max_dist (m); fills *out, returns out->tri. */
-int ptu_bvh_closest(const pt_bvh *b, const pt_trimesh *m, const double p[3], double max_dist, pt_closest *out);
+int ptu_bvh_closest(const pt_bvh *b, const pt_cmesh *m, const double p[3], double max_dist, pt_closest *out);
 
 /* Closest point on triangle abc to p and the feature that holds it (PT_FEATURE_*). */
 pt_vec3 ptu_closest_on_triangle(pt_vec3 p, pt_vec3 a, pt_vec3 b, pt_vec3 c, int *feature);

@@ -42,7 +42,7 @@ static int build_mesh(const spec_contact_mesh *s, pt_contact_mesh *cm, char *err
     for (int i = 0; i < cm->mesh.nvert; i++)
         for (int k = 0; k < 3; k++) cm->mesh.vert[3 * i + k] *= s->scale[k];
     /* Normals and pseudonormals were derived before scaling; rebuild them from the scaled mesh. */
-    pt_trimesh scaled;
+    pt_cmesh scaled;
     rc = ptu_trimesh_init(&scaled, cm->mesh.vert, cm->mesh.nvert, cm->mesh.tri, cm->mesh.ntri,
                           PT_TRIMESH_ACTIVE_EDGE_ANGLE, inner, sizeof inner);
     ptu_trimesh_free(&cm->mesh);

@@ -11,7 +11,7 @@ typedef struct {
     int body;          /* the body that carries the mesh */
     double pos[3];     /* mesh frame origin in the body frame, m */
     double quat[4];    /* mesh frame orientation in the body frame */
-    pt_trimesh mesh;
+    pt_cmesh mesh;
     pt_bvh bvh;
 } pt_contact_mesh;
 

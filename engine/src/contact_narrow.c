@@ -92,7 +92,7 @@ static int corner_contacts(const pt_convex_pose *c, const tri_obj *t, pt_vec3 n,
     return added;
 }
 
-int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const pt_bvh *b, int *cand, int cand_cap,
+int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_cmesh *m, const pt_bvh *b, int *cand, int cand_cap,
                             pt_contact_raw *out, int cap, int *truncated)
 {
     double lo[3], hi[3];

@@ -23,7 +23,7 @@ typedef struct {
  * that catch a fast body before it passes a surface within one step). cand is scratch for
  * cand_cap triangle indices; out receives at most cap contacts. Returns the number written;
  * *truncated (if not NULL) is set when candidates or contacts did not fit. Allocates nothing. */
-int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_trimesh *m, const pt_bvh *b, int *cand, int cand_cap,
+int ptu_collide_convex_mesh(const pt_convex_pose *c, const pt_cmesh *m, const pt_bvh *b, int *cand, int cand_cap,
                             pt_contact_raw *out, int cap, int *truncated);
 
 #endif

@@ -20,7 +20,7 @@ typedef struct {
  * torques are about. */
 typedef struct {
     const pt_convex *convex;
-    const pt_trimesh *mesh;
+    const pt_cmesh *mesh;
     const pt_bvh *bvh;
     const pt_sdf *sdf;
     pt_vec3 pos;

@@ -9,9 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int fail(pt_trimesh *m, char *err, size_t errsz, const char *fmt, ...)
+static int fail(pt_cmesh *m, char *err, size_t errsz, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
-static int fail(pt_trimesh *m, char *err, size_t errsz, const char *fmt, ...)
+static int fail(pt_cmesh *m, char *err, size_t errsz, const char *fmt, ...)
 {
     if (err && errsz) {
         va_list ap;
@@ -23,7 +23,7 @@ static int fail(pt_trimesh *m, char *err, size_t errsz, const char *fmt, ...)
     return -1;
 }
 
-void ptu_trimesh_free(pt_trimesh *m)
+void ptu_trimesh_free(pt_cmesh *m)
 {
     free(m->vert);
     free(m->tri);
@@ -34,7 +34,7 @@ void ptu_trimesh_free(pt_trimesh *m)
     memset(m, 0, sizeof *m);
 }
 
-static pt_vec3 vert_at(const pt_trimesh *m, int i) { return ptu_v3_load(m->vert + 3 * i); }
+static pt_vec3 vert_at(const pt_cmesh *m, int i) { return ptu_v3_load(m->vert + 3 * i); }
 
 typedef struct { int a, b, tri, edge; } edge_rec;
 
@@ -48,7 +48,7 @@ static int edge_cmp(const void *pa, const void *pb)
 }
 
 /* Pairs the two triangles of each edge; sets edge pseudonormals and the active flag. */
-static int build_edges(pt_trimesh *m, double cos_active)
+static int build_edges(pt_cmesh *m, double cos_active)
 {
     int ne = 3 * m->ntri;
     edge_rec *e = malloc((size_t)ne * sizeof *e);
@@ -88,7 +88,7 @@ static int build_edges(pt_trimesh *m, double cos_active)
     return 0;
 }
 
-int ptu_trimesh_init(pt_trimesh *m, const double *vert, int nvert, const int *tri, int ntri,
+int ptu_trimesh_init(pt_cmesh *m, const double *vert, int nvert, const int *tri, int ntri,
                      double active_edge_angle, char *err, size_t errsz)
 {
     memset(m, 0, sizeof *m);
@@ -140,7 +140,7 @@ int ptu_trimesh_init(pt_trimesh *m, const double *vert, int nvert, const int *tr
     return 0;
 }
 
-void ptu_trimesh_bounds(const pt_trimesh *m, double lo[3], double hi[3])
+void ptu_trimesh_bounds(const pt_cmesh *m, double lo[3], double hi[3])
 {
     for (int k = 0; k < 3; k++) lo[k] = hi[k] = m->vert[k];
     for (int i = 1; i < m->nvert; i++)

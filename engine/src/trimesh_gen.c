@@ -36,7 +36,7 @@ static void add_quad(builder *b, int a, int bb, int c, int d)
     add_tri(b, a, c, d);
 }
 
-static int finish(builder *b, pt_trimesh *m)
+static int finish(builder *b, pt_cmesh *m)
 {
     int rc = ptu_trimesh_init(m, b->v, b->nv, b->t, b->nt, PT_TRIMESH_ACTIVE_EDGE_ANGLE, NULL, 0);
     free(b->v);
@@ -44,7 +44,7 @@ static int finish(builder *b, pt_trimesh *m)
     return rc;
 }
 
-int ptu_trimesh_grid(pt_trimesh *m, int nx, int nz, double sx, double sz)
+int ptu_trimesh_grid(pt_cmesh *m, int nx, int nz, double sx, double sz)
 {
     builder b;
     if (nx < 1 || nz < 1 || builder_alloc(&b, (nx + 1) * (nz + 1), 2 * nx * nz) < 0) return -1;
@@ -58,7 +58,7 @@ int ptu_trimesh_grid(pt_trimesh *m, int nx, int nz, double sx, double sz)
     return finish(&b, m);
 }
 
-int ptu_trimesh_ellipsoid(pt_trimesh *m, double a, double bb, double c, int nseg, int nring)
+int ptu_trimesh_ellipsoid(pt_cmesh *m, double a, double bb, double c, int nseg, int nring)
 {
     builder b;
     if (nseg < 3 || nring < 2 || builder_alloc(&b, 2 + nseg * (nring - 1), 2 * nseg * (nring - 1)) < 0) return -1;
@@ -80,7 +80,7 @@ int ptu_trimesh_ellipsoid(pt_trimesh *m, double a, double bb, double c, int nseg
     return finish(&b, m);
 }
 
-int ptu_trimesh_funnel(pt_trimesh *m, double r_top, double r_bottom, double h, double wall, int nseg, int nring)
+int ptu_trimesh_funnel(pt_cmesh *m, double r_top, double r_bottom, double h, double wall, int nseg, int nring)
 {
     builder b;
     if (nseg < 3 || nring < 1 || !(wall > 0) || !(r_top > 0) || !(r_bottom > 0) ||

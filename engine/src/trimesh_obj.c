@@ -30,7 +30,7 @@ static int obj_error(growbuf *v, growbuf *f, char *err, size_t errsz, int line, 
     return -1;
 }
 
-int ptu_trimesh_parse_obj(pt_trimesh *m, const char *text, size_t len, char *err, size_t errsz)
+int ptu_trimesh_parse_obj(pt_cmesh *m, const char *text, size_t len, char *err, size_t errsz)
 {
     memset(m, 0, sizeof *m);
     growbuf v = {.size = 3 * sizeof(double)}, f = {.size = 3 * sizeof(int)};
@@ -98,7 +98,7 @@ int ptu_trimesh_parse_obj(pt_trimesh *m, const char *text, size_t len, char *err
     return rc;
 }
 
-int ptu_trimesh_load_obj(pt_trimesh *m, const char *path, char *err, size_t errsz)
+int ptu_trimesh_load_obj(pt_cmesh *m, const char *path, char *err, size_t errsz)
 {
     memset(m, 0, sizeof *m);
     FILE *fp = fopen(path, "rb");

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-int ptu_sdf_build(pt_sdf *s, const pt_trimesh *m, const pt_bvh *b, double h, char *err, size_t errsz)
+int ptu_sdf_build(pt_sdf *s, const pt_cmesh *m, const pt_bvh *b, double h, char *err, size_t errsz)
 {
     memset(s, 0, sizeof *s);
     double lo[3], hi[3];

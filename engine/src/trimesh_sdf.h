@@ -14,7 +14,7 @@ typedef struct pt_sdf {
 
 /* Samples the mesh's signed distance (closest point, side from the pseudonormals) every h metres
  * over its bounds grown by 2 h. Returns 0, or -1 with a message in err. */
-int ptu_sdf_build(pt_sdf *s, const pt_trimesh *m, const pt_bvh *b, double h, char *err, size_t errsz);
+int ptu_sdf_build(pt_sdf *s, const pt_cmesh *m, const pt_bvh *b, double h, char *err, size_t errsz);
 void ptu_sdf_free(pt_sdf *s);
 
 /* A lower bound on the signed distance at p (mesh frame), from the nearest grid point and the

@@ -164,7 +164,7 @@ static double tissue(int use_mesh)
                 mass[k] = 1000 * 0.12 * 0.10 * 0.015 / SN;
             }
     pt_convex e = {.type = PTT_CONVEX_ELLIPSOID, .size = {0.047, 0.05, 0.0575}};
-    pt_trimesh m;
+    pt_cmesh m;
     pt_bvh t;
     ptu_trimesh_ellipsoid(&m, 0.047, 0.05, 0.0575, 96, 48);
     ptu_bvh_build(&t, &m, NULL, 0);

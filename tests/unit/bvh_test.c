@@ -12,7 +12,7 @@ static double urand(unsigned *s, double lo, double hi)
     return lo + (hi - lo) * ((*s >> 8) / 16777216.0);
 }
 
-static int tri_box_overlap(const pt_trimesh *m, int t, const double lo[3], const double hi[3])
+static int tri_box_overlap(const pt_cmesh *m, int t, const double lo[3], const double hi[3])
 {
     for (int k = 0; k < 3; k++) {
         double a = m->vert[3 * m->tri[3 * t] + k], b = m->vert[3 * m->tri[3 * t + 1] + k],
@@ -26,7 +26,7 @@ static int cmp_int(const void *a, const void *b) { return *(const int *)a - *(co
 
 static void query_matches_brute_force(void)
 {
-    pt_trimesh m;
+    pt_cmesh m;
     pt_bvh b;
     char err[256];
     CHECK_EQ_INT(ptu_trimesh_funnel(&m, 0.07, 0.05, 0.1, 0.01, 96, 40), 0);
@@ -70,7 +70,7 @@ static void query_matches_brute_force(void)
 
 static void closest_matches_brute_force(void)
 {
-    pt_trimesh m;
+    pt_cmesh m;
     pt_bvh b;
     CHECK_EQ_INT(ptu_trimesh_ellipsoid(&m, 0.05, 0.07, 0.06, 40, 20), 0);
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
@@ -102,7 +102,7 @@ static void closest_matches_brute_force(void)
  * inside, and |distance| is the radial distance to within the tessellation's sag. */
 static void signed_distance_of_sphere(void)
 {
-    pt_trimesh m;
+    pt_cmesh m;
     pt_bvh b;
     double r = 0.05;
     CHECK_EQ_INT(ptu_trimesh_ellipsoid(&m, r, r, r, 64, 32), 0);
@@ -163,7 +163,7 @@ static void coincident_centroids(void)
         memcpy(v + 9 * i, tri, sizeof tri);
         for (int k = 0; k < 3; k++) t[3 * i + k] = 3 * i + k;
     }
-    pt_trimesh m;
+    pt_cmesh m;
     pt_bvh b;
     CHECK_EQ_INT(ptu_trimesh_init(&m, v, 3 * N, t, N, 0.1, NULL, 0), 0);
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);

@@ -12,7 +12,7 @@ static pt_contact_raw raw[RAW];
 
 static const pt_manifold_params mparams = {0.01, 0.94};
 
-static int collide(const pt_convex_pose *c, const pt_trimesh *m, const pt_bvh *b, pt_manifold *mf)
+static int collide(const pt_convex_pose *c, const pt_cmesh *m, const pt_bvh *b, pt_manifold *mf)
 {
     int trunc = 0, id = 0;
     int n = ptu_collide_convex_mesh(c, m, b, cand, CAND, raw, RAW, &trunc);
@@ -23,7 +23,7 @@ static int collide(const pt_convex_pose *c, const pt_trimesh *m, const pt_bvh *b
 
 static void sphere_anywhere_on_floor(void)
 {
-    pt_trimesh m;
+    pt_cmesh m;
     pt_bvh b;
     CHECK_EQ_INT(ptu_trimesh_grid(&m, 10, 10, 1.0, 1.0), 0);
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
@@ -88,7 +88,7 @@ static void box_on_floor_four_corners(void)
     double hx = 0.03, hy = 0.02, hz = 0.04, depth = 1e-3;
     pt_convex s = {.type = PTT_CONVEX_BOX, .size = {hx, hy, hz}};
     for (int fine = 0; fine < 2; fine++) {
-        pt_trimesh m;
+        pt_cmesh m;
         pt_bvh b;
         CHECK_EQ_INT(fine ? ptu_trimesh_grid(&m, 100, 100, 1.0, 1.0) : ptu_trimesh_grid(&m, 2, 2, 1.0, 1.0), 0);
         CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
@@ -115,7 +115,7 @@ static void box_on_floor_four_corners(void)
 /* A capsule lying flat rests on both end spheres, not on one. */
 static void capsule_lying_on_floor(void)
 {
-    pt_trimesh m;
+    pt_cmesh m;
     pt_bvh b;
     CHECK_EQ_INT(ptu_trimesh_grid(&m, 7, 7, 1.0, 1.0), 0);
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
@@ -137,7 +137,7 @@ static void capsule_lying_on_floor(void)
 
 static void tilted_ellipsoid_on_floor(void)
 {
-    pt_trimesh m;
+    pt_cmesh m;
     pt_bvh b;
     CHECK_EQ_INT(ptu_trimesh_grid(&m, 20, 20, 1.0, 1.0), 0);
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
@@ -164,7 +164,7 @@ static void sphere_on_sharp_edge(void)
     double v[24], a = 0.05;
     for (int i = 0; i < 8; i++) v[3 * i] = i & 1 ? a : -a, v[3 * i + 1] = i & 2 ? a : -a, v[3 * i + 2] = i & 4 ? a : -a;
     int t[36] = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
-    pt_trimesh m;
+    pt_cmesh m;
     pt_bvh b;
     CHECK_EQ_INT(ptu_trimesh_init(&m, v, 8, t, 12, PT_TRIMESH_ACTIVE_EDGE_ANGLE, NULL, 0), 0);
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
@@ -206,7 +206,7 @@ static void hull_support_and_box(void)
 /* A buffer too small is reported, not overrun. */
 static void truncation_reported(void)
 {
-    pt_trimesh m;
+    pt_cmesh m;
     pt_bvh b;
     CHECK_EQ_INT(ptu_trimesh_grid(&m, 100, 100, 1.0, 1.0), 0);
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);
@@ -224,7 +224,7 @@ static void truncation_reported(void)
 /* Grown by a margin, a body short of the floor yields a contact of negative depth: the gap. */
 static void margin_gives_the_gap(void)
 {
-    pt_trimesh m;
+    pt_cmesh m;
     pt_bvh b;
     CHECK_EQ_INT(ptu_trimesh_grid(&m, 10, 10, 1.0, 1.0), 0);
     CHECK_EQ_INT(ptu_bvh_build(&b, &m, NULL, 0), 0);

@@ -89,7 +89,7 @@ static void friction_sticks_and_slips(void)
 static void mesh_body_matches_convex(void)
 {
     double a = 0.047, bb = 0.05, cc = 0.0575;
-    pt_trimesh m;
+    pt_cmesh m;
     pt_bvh t;
     CHECK_EQ_INT(ptu_trimesh_ellipsoid(&m, a, bb, cc, 96, 48), 0);
     CHECK_EQ_INT(ptu_bvh_build(&t, &m, NULL, 0), 0);
@@ -132,7 +132,7 @@ static void mesh_body_matches_convex(void)
 static void distance_field_of_sphere(void)
 {
     double r = 0.05;
-    pt_trimesh m;
+    pt_cmesh m;
     pt_bvh t;
     pt_sdf s;
     CHECK_EQ_INT(ptu_trimesh_ellipsoid(&m, r, r, r, 64, 32), 0);

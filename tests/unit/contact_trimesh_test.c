@@ -7,7 +7,7 @@
 #include "trimesh.h"
 
 /* Enclosed volume by the divergence theorem; positive when the triangles face outwards. */
-static double signed_volume(const pt_trimesh *m)
+static double signed_volume(const pt_cmesh *m)
 {
     double v = 0;
     for (int t = 0; t < m->ntri; t++) {
@@ -26,7 +26,7 @@ static const char cube_obj[] =
 
 static void obj_cube(void)
 {
-    pt_trimesh m;
+    pt_cmesh m;
     char err[256] = "";
     CHECK_EQ_INT(ptu_trimesh_parse_obj(&m, cube_obj, strlen(cube_obj), err, sizeof err), 0);
     CHECK_MSG(err[0] == 0, "error: %s", err);
@@ -51,7 +51,7 @@ static void obj_cube(void)
 
 static void expect_error(const char *text, const char *needle)
 {
-    pt_trimesh m;
+    pt_cmesh m;
     memset(&m, 0x5a, sizeof m);
     char err[256] = "";
     int rc = ptu_trimesh_parse_obj(&m, text, strlen(text), err, sizeof err);
@@ -71,7 +71,7 @@ static void obj_bad_input(void)
     expect_error("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "zero area");
     expect_error("v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "non-finite");
     char err[256] = "";
-    pt_trimesh m;
+    pt_cmesh m;
     CHECK(ptu_trimesh_load_obj(&m, "/nonexistent/dir/mesh.obj", err, sizeof err) < 0);
     CHECK_MSG(strstr(err, "/nonexistent/dir/mesh.obj") && strstr(err, "No such file"), "error: %s", err);
 }
@@ -84,7 +84,7 @@ static void obj_file_round_trip(void)
     FILE *f = fdopen(fd, "w");
     fputs(cube_obj, f);
     fclose(f);
-    pt_trimesh m;
+    pt_cmesh m;
     char err[256] = "";
     CHECK_EQ_INT(ptu_trimesh_load_obj(&m, path, err, sizeof err), 0);
     CHECK_EQ_INT(m.ntri, 12);
@@ -95,7 +95,7 @@ static void obj_file_round_trip(void)
 
 static void procedural_volumes(void)
 {
-    pt_trimesh m;
+    pt_cmesh m;
     /* Ellipsoid: a polyhedron inscribed in it, converging on 4/3 pi abc. */
     double a = 0.05, b = 0.07, c = 0.06, exact = 4.0 / 3.0 * PT_PI * a * b * c;
     CHECK_EQ_INT(ptu_trimesh_ellipsoid(&m, a, b, c, 64, 32), 0);
@@ -122,7 +122,7 @@ static void procedural_volumes(void)
 
 static void grid_edges_inactive(void)
 {
-    pt_trimesh m;
+    pt_cmesh m;
     CHECK_EQ_INT(ptu_trimesh_grid(&m, 4, 3, 1.0, 0.6), 0);
     CHECK_EQ_INT(m.ntri, 24);
     int boundary = 0, active = 0;
@@ -138,7 +138,7 @@ static void grid_edges_inactive(void)
 
 static void init_rejects_bad_arrays(void)
 {
-    pt_trimesh m;
+    pt_cmesh m;
     char err[256];
     double v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
     int t[3] = {0, 1, 3};
