@@ -99,7 +99,7 @@ static void read_mesh(json_t *o, const char *path, const char *data_dir, spec_co
         if (!spec_expect_object(grid, p, e)) return;
         spec_unknown_keys(grid, p, grid_keys, e);
         double size[3], cells[3];
-        static const double ten[3] = {10, 10, 0};
+        static const double ten[3] = {10, 0, 10};
         spec_vec3(grid, "size_m", p, "m", 0, 100, NULL, 1, size, e);
         spec_vec3(grid, "cells", p, "", 0, 4096, ten, 0, cells, e);
         char q[300];
