@@ -190,11 +190,11 @@ pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
         l->end = s->load[i].end;
     }
 
-    compile_labour(m, s);
     if (contact_compile(m, &s->contact, &m->contact, err, errsz) < 0) {
         pt_model_free(m);
         return NULL;
     }
+    compile_labour(m, s);
     if (model_build_params(m, bushing_p, s->has_labour ? s->labour.p : NULL) < 0) goto oom;
     model_build_layout(m);
     return m;

@@ -25,7 +25,7 @@
     X(double, applied_force, 3 * PT_MAX_APPLIED)    \
     X(double, applied_left, PT_MAX_APPLIED)         \
     X(double, event_time, PT_LABOUR_NEVENT)         \
-    X(double, labour_track, PT_LABOUR_NTRACK)   \
+    X(double, labour_track, PT_LABOUR_NTRACK)       \
     X(double, contact_state, contact_state_len(m))
 
 /* derived by pt_step: recomputable, not part of the state */
@@ -36,7 +36,7 @@
     X(double, bushing_torque, 3 * m->nbushing)      \
     X(double, bushing_force, 3 * m->nbushing)       \
     X(double, bushing_stretch, 3 * m->nbushing)     \
-    X(double, labour_out, 4)                    \
+    X(double, labour_out, 4)                        \
     X(double, contact_force, contact_force_len(m))
 
 /* Bytes of the state (scalars and arrays) of models like m. */
