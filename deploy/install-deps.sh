@@ -10,6 +10,7 @@ debian_packages=(
   python3 python3-websockets
   chromium
   clang libclang-rt-14-dev
+  nginx-light openssl
 )
 # Node.js may come with the machine image rather than from Debian.
 command -v npm >/dev/null 2>&1 || debian_packages+=(nodejs npm)
