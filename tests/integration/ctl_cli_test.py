@@ -172,18 +172,28 @@ async def jsonl_mode():
 
 
 async def watch_events():
-    with Daemon() as d:
-        c = await Client.connect(d.url(role="script"))
-        p = asyncio.create_task(ctl(d, "--json", "watch", "events", "--count", "3", "--for", "30"))
-        await c.wait_for(lambda: d.metric("partus_session_viewers") >= 1, 15, "the watcher to subscribe")
-        await c.ok("pause")
-        await c.ok("reset")
-        rc, out, _ = await p
-        events = [json.loads(line) for line in out.splitlines()]
-        assert rc == 0 and [e["event"] for e in events] == ["scene", "state", "state"], events
-        assert [e["data"]["change"] for e in events[1:]] == ["pause", "reset"]
-        assert events[0]["data"]["metrics"][0] == "neck_flexion_rad"
-        await c.close()
+    for binary in (CTL, CTL_ASAN):
+        with Daemon() as d:
+            c = await Client.connect(d.url(role="script"))
+            p = asyncio.create_task(ctl(d, "--json", "watch", "events", "--count", "3", "--for", "30", binary=binary))
+            await c.wait_for(lambda: d.metric("partus_session_viewers") >= 1, 15, "the watcher to subscribe")
+            await c.ok("pause")
+            await c.ok("reset")
+            rc, out, _ = await p
+            events = [json.loads(line) for line in out.splitlines()]
+            assert rc == 0 and [e["event"] for e in events] == ["scene", "state", "state"], events
+            assert [e["data"]["change"] for e in events[1:]] == ["pause", "reset"]
+            assert events[0]["data"]["metrics"][0] == "neck_flexion_rad"
+            # a stream ends cleanly at --for, and on the session's end
+            rc, out, _ = await ctl(d, "metrics", "--follow", "--for", "0.5", binary=binary)
+            assert rc == 0 and out.splitlines()[0].startswith("neck_flexion_rad,"), out
+            await c.ok("load_scenario", {"scenario": "neck-bench.json"})
+            p = asyncio.create_task(ctl(d, "--session", "2", "watch", "frames", "--for", "30", binary=binary))
+            await c.wait_for(lambda: d.metric("partus_session_viewers") >= 1, 15, "the watcher to subscribe")
+            await c.ok("close_session", {"session": 2})
+            rc, out, err = await p
+            assert rc == 0 and "the session was closed" in err, (rc, out, err)
+            await c.close()
 
 
 async def metrics_and_frames():

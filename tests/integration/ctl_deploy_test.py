@@ -3,8 +3,9 @@
 tree; partusd from that tree on deploy/partusd.example.json (paths and tokens swapped for
 temporary ones) with its roles; systemd-analyze verify and the offline security rating of
 deploy/partusd.service; nginx -t on deploy/nginx/partus.conf and then nginx terminating TLS in
-front of partusd, with partusctl over wss:// verifying a throw-away certificate; every shared
-library the programs link comes from a package the Containerfile's runtime stage installs."""
+front of partusd, with partusctl and the Python example over wss:// verifying a throw-away
+certificate; every shared library the programs link comes from a package the Containerfile's
+runtime stage installs."""
 import json
 import os
 import re
@@ -185,6 +186,11 @@ def nginx_tls_proxy(main, conf_dir, cert, http_port, https_port):
     rc, out, err = ctl(https_port, "--ca", cert, "--json", "watch", "frames", "--count", "2", "--for", "20", scheme="wss",
                        role="viewer")
     assert rc == 0 and len(out.splitlines()) == 2 and "poses" in out, (rc, out, err)
+    # the Python example through the proxy, trusting the certificate by the standard variable
+    r = run(os.path.join(ROOT, "examples", "neck_stiffness.py"), "--url", f"wss://127.0.0.1:{https_port}/",
+            "--token", TOKENS["instructor"], "--json", env=dict(os.environ, SSL_CERT_FILE=cert))
+    rows = [json.loads(line) for line in r.stdout.splitlines()]
+    assert r.returncode == 0 and len(rows) == 4 and all(x["steady"] for x in rows), r.stdout + r.stderr
     # an unverifiable certificate is refused; --insecure is the explicit way round
     rc, _, err = ctl(https_port, "ping", scheme="wss")
     assert rc == 3 and "cannot connect" in err, (rc, err)
