@@ -62,6 +62,18 @@ static void state(json_t *r, FILE *f)
             json_number_value(json_object_get(r, "time_scale")), json_number_value(json_object_get(r, "rtf")));
     fprintf(f, "state hash %s, %lld warnings\n", json_string_value(json_object_get(r, "state_hash")),
             (long long)json_integer_value(json_object_get(r, "warnings")));
+    json_t *ev = json_object_get(r, "events");
+    if (json_array_size(ev)) {
+        fputs("movements:", f);
+        size_t k;
+        json_t *e;
+        json_array_foreach(ev, k, e) {
+            const char *arrest = json_string_value(json_object_get(e, "arrest"));
+            fprintf(f, "%s %s at %.6g s%s%s", k ? "," : "", json_string_value(json_object_get(e, "movement")),
+                    json_number_value(json_object_get(e, "time_s")), arrest ? " " : "", arrest ? arrest : "");
+        }
+        fputc('\n', f);
+    }
     fprintf(f, "%-16s %-34s %s\n", "body", "position (m)", "orientation (x y z w)");
     size_t i;
     json_t *b;
@@ -81,18 +93,21 @@ static void param_line(json_t *p, FILE *f)
             json_string_value(json_object_get(p, "doc")));
 }
 
+/* The numeric members of o as a header and one row; others (lists of events) do not fit a row. */
 static void csv(json_t *o, FILE *f)
 {
     const char *k;
     json_t *v;
     int first = 1;
     json_object_foreach(o, k, v) {
+        if (!json_is_number(v)) continue;
         fprintf(f, "%s%s", first ? "" : ",", k);
         first = 0;
     }
     fputc('\n', f);
     first = 1;
     json_object_foreach(o, k, v) {
+        if (!json_is_number(v)) continue;
         fprintf(f, "%s%.9g", first ? "" : ",", json_number_value(v));
         first = 0;
     }

@@ -171,6 +171,16 @@ async def jsonl_mode():
             await c.close()
 
 
+async def rate_limit_is_retried():
+    with Daemon(config={"limits": {"commands_per_s": 20, "commands_burst": 5}}) as d:
+        rc, out, err = await ctl(d, "--jsonl", stdin="ping\n" * 40)
+        replies = [json.loads(line) for line in out.splitlines()]
+        assert rc == 0 and len(replies) == 40 and all(r["ok"] for r in replies), (rc, err, replies[-1:])
+        assert [r["id"] for r in replies] == list(range(1, 41))
+        # the server did refuse some: partusctl waited and sent them again
+        assert d.metric('partus_commands_total{result="rate_limited"}') > 0
+
+
 async def watch_events():
     for binary in (CTL, CTL_ASAN):
         with Daemon() as d:
@@ -201,7 +211,7 @@ async def metrics_and_frames():
         c = await Client.connect(d.url(role="script"))
         await c.ok("pause")
         await c.ok("step", {"n": 500})
-        theirs = await c.ok("get_metrics")
+        theirs = {k: v for k, v in (await c.ok("get_metrics")).items() if isinstance(v, (int, float))}
         rc, out, _ = await ctl(d, "metrics", "--csv")
         head, row = out.splitlines()
         mine = dict(zip(head.split(","), map(float, row.split(","))))
@@ -263,4 +273,4 @@ async def session_ops():
 
 if __name__ == "__main__":
     run_cases("ctl_cli", [usage_errors, connection_errors, load_set_get, range_error_keeps_state, roles,
-                          jsonl_mode, watch_events, metrics_and_frames, session_ops])
+                          jsonl_mode, rate_limit_is_retried, watch_events, metrics_and_frames, session_ops])
