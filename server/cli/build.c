@@ -67,8 +67,10 @@ typedef struct {
     const char *at;
 } sub_opts;
 
-static int sub_options(int argc, char **argv, int *npos, char **pos, const char *allowed, sub_opts *s, char *err,
-                       size_t errsz)
+/* Splits the words after the command word `cmd` into positional ones and the options in
+ * `allowed` (names followed by a blank, e.g. "csv count "). */
+static int sub_options(const char *cmd, int argc, char **argv, int *npos, char **pos, const char *allowed,
+                       sub_opts *s, char *err, size_t errsz)
 {
     *npos = 0;
     for (int i = 0; i < argc; i++) {
@@ -79,7 +81,7 @@ static int sub_options(int argc, char **argv, int *npos, char **pos, const char 
         }
         char key[32];
         snprintf(key, sizeof key, "%s ", a + 2);
-        if (!strstr(allowed, key)) return bad(err, errsz, "%s does not take %s (see --help)", argv[-1], a);
+        if (!strstr(allowed, key)) return bad(err, errsz, "%s does not take %s (see --help)", cmd, a);
         if (!strcmp(a, "--csv")) {
             s->csv = 1;
             continue;
@@ -150,7 +152,7 @@ static int build(int argc, char **argv, const ctl_opts *o, int stream_ok, ctl_cm
         return 0;
     }
     if (!strcmp(w, "metrics")) {
-        if (sub_options(nrest, rest, &npos, pos, "csv follow count for rate ", &s, err, errsz)) return -1;
+        if (sub_options(w, nrest, rest, &npos, pos, "csv follow count for rate ", &s, err, errsz)) return -1;
         if (npos) return bad(err, errsz, "metrics takes options only, not \"%s\"", pos[0]);
         if (!s.follow && (s.count || s.for_s > 0 || s.rate_hz > 0))
             return bad(err, errsz, "--count, --for and --rate go with metrics --follow");
@@ -163,7 +165,7 @@ static int build(int argc, char **argv, const ctl_opts *o, int stream_ok, ctl_cm
         return 0;
     }
     if (!strcmp(w, "watch")) {
-        if (sub_options(nrest, rest, &npos, pos, "count for rate ", &s, err, errsz)) return -1;
+        if (sub_options(w, nrest, rest, &npos, pos, "count for rate ", &s, err, errsz)) return -1;
         if (npos != 1 || (strcmp(pos[0], "events") && strcmp(pos[0], "frames")))
             return bad(err, errsz, "watch needs what to watch: watch events, or watch frames");
         if (!stream_ok) return bad(err, errsz, "watch streams and cannot run here");
@@ -171,7 +173,8 @@ static int build(int argc, char **argv, const ctl_opts *o, int stream_ok, ctl_cm
         return stream(c, o, &s, frames ? CTL_VIEW_WATCH_FRAMES : CTL_VIEW_WATCH_EVENTS, frames ? "poses" : "metrics");
     }
     if (!strcmp(w, "force")) {
-        if (sub_options(nrest, rest, &npos, pos, "at duration ", &s, err, errsz)) return -1;
+        s.duration_s = 0.1;
+        if (sub_options(w, nrest, rest, &npos, pos, "at duration ", &s, err, errsz)) return -1;
         if (npos != 2) return bad(err, errsz, "force needs BODY FX,FY,FZ (newtons), e.g. force head 0,0,-2");
         json_t *force = vec3(pos[1]), *at = vec3(s.at ? s.at : "0,0,0");
         if (!force || !at) {
@@ -184,7 +187,7 @@ static int build(int argc, char **argv, const ctl_opts *o, int stream_ok, ctl_cm
         json_object_set_new(c->args, "body", parse_int(pos[0], &body) == 0 ? json_integer(body) : json_string(pos[0]));
         json_object_set_new(c->args, "point", at);
         json_object_set_new(c->args, "force", force);
-        json_object_set_new(c->args, "duration", json_real(s.duration_s > 0 ? s.duration_s : 0.1));
+        json_object_set_new(c->args, "duration", json_real(s.duration_s));
         session_arg(c, o);
         return 0;
     }
