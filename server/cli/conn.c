@@ -208,7 +208,8 @@ int ctl_connect(const ctl_conn_opts *o, char *err, size_t errsz)
         return -1;
     }
     char fullpath[1100];
-    snprintf(fullpath, sizeof fullpath, "/%s", path);
+    /* lws_parse_uri drops the leading '/' of a path but leaves a lone "/" as it is */
+    snprintf(fullpath, sizeof fullpath, "%s%s", path[0] == '/' ? "" : "/", path);
 
     lws_set_log_level(0, NULL);
     struct lws_context_creation_info info;

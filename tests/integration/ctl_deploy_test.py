@@ -205,6 +205,8 @@ def nginx_tls_proxy(main, conf_dir, cert, http_port, https_port):
     urllib.request.urlopen(f"https://127.0.0.1:{https_port}/healthz?token={TOKENS['viewer']}", context=ctx).read()
     log = open(os.path.join(conf_dir, "logs", "partus.access.log")).read()
     assert "/healthz" in log and TOKENS["viewer"] not in log, log[-500:]
+    # partusctl's upgrade asks for the path of its URL, "/", and nginx switched protocols
+    assert '"GET / HTTP/1.1" 101' in log, log[-500:]
 
 
 def container_libraries():
