@@ -27,6 +27,7 @@ void pd_config_defaults(pd_config *c)
     c->max_queued_messages = 512;
     c->socket_send_buffer = 262144;
     c->anonymous_role = PTP_ROLE_VIEWER;
+    pd_haptic_config_defaults(&c->haptic);
 }
 
 static int str(json_t *o, const char *key, char *dst, size_t n, char *err, size_t errsz)
@@ -100,7 +101,7 @@ int pd_config_load(pd_config *c, const char *path, char *err, size_t errsz)
         return -1;
     }
     static const char *const known[] = {"port", "bind", "web_root", "scenario_dir", "state_dir", "record_dir",
-        "record_all", "checkpoint_s", "frame_rate_hz", "zlib_level", "limits", "anonymous_role", "tokens", NULL};
+        "record_all", "checkpoint_s", "frame_rate_hz", "zlib_level", "limits", "anonymous_role", "tokens", "haptic", NULL};
     static const char *const known_limits[] = {"max_message_bytes", "commands_per_s", "commands_burst",
         "max_connections", "max_sessions", "slow_viewer_frames", "max_queued_messages", "socket_send_buffer", NULL};
     json_t *limits = json_object_get(o, "limits");
@@ -128,7 +129,8 @@ int pd_config_load(pd_config *c, const char *path, char *err, size_t errsz)
         integer(limits, "slow_viewer_frames", 1, 1000000, &c->slow_viewer_frames, err, errsz) ||
         integer(limits, "max_queued_messages", 1, 1000000, &c->max_queued_messages, err, errsz) ||
         integer(limits, "socket_send_buffer", 4096, 64 << 20, &c->socket_send_buffer, err, errsz) ||
-        tokens(c, json_object_get(o, "tokens"), err, errsz))
+        tokens(c, json_object_get(o, "tokens"), err, errsz) ||
+        pd_haptic_config_parse(&c->haptic, json_object_get(o, "haptic"), err, errsz))
         goto done;
     json_t *rec = json_object_get(o, "record_all");
     if (rec && !json_is_boolean(rec)) {

@@ -5,6 +5,8 @@
 
 #include <stddef.h>
 
+#include "haptic_config.h"
+
 typedef struct {
     char token[128];
     int role;                 /* PTP_ROLE_* */
@@ -32,6 +34,7 @@ typedef struct {
     int anonymous_role;       /* role of a connection without a token; 0 = token required */
     pd_token *tokens;
     int ntokens;
+    pd_haptic_config haptic;  /* the "haptic" block (haptic_config.h) */
 } pd_config;
 
 void pd_config_defaults(pd_config *c);

@@ -2,6 +2,7 @@
  *   partusd [--config FILE] [--port N] [--scenario FILE] [--resume] [--replay FILE]
  * One network thread (this one, running libwebsockets) and one sim thread per session. */
 #include "conn.h"
+#include "haptic.h"
 #include "record.h"
 #include "stats.h"
 
@@ -93,6 +94,10 @@ int main(int argc, char **argv)
         return 2;
     }
     if (port >= 0) pd.cfg.port = port;
+    if (!replay && pd_haptic_start(err, sizeof err) < 0) {
+        fprintf(stderr, "partusd: %s\n", err);
+        return 2;
+    }
     if (pd.cfg.state_dir[0]) mkdir(pd.cfg.state_dir, 0755);
     /* a scenario given as a path: its directory becomes the scenario directory */
     const char *slash = scenario ? strrchr(scenario, '/') : NULL;
@@ -174,6 +179,7 @@ int main(int argc, char **argv)
         if (lws_service(pd.ctx, 0) < 0) break;
 
     for (int i = 0; i < pd.nsessions; i++) pd_session_stop(pd.sessions[i]);
+    pd_haptic_stop();
     for (int i = 0; i < pd.nsessions; i++) {
         pd_record_close(pd.sessions[i]->rec);
         pd.sessions[i]->rec = NULL;

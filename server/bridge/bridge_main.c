@@ -25,6 +25,7 @@ typedef struct {
     ptb_trace *trace;
     uint32_t model_version;
     unsigned arm_seen;
+    unsigned nan_seen;
     double arm_until; /* an arm request keeps trying until then */
     atomic_int done;
     /* servo thread only; read after stop */
@@ -51,6 +52,11 @@ static void servo(void *user, const ptb_sample *in, double force_n[3])
     if (ptb_link_client_model(s->link, s->index, &lm, &v) == 0 && v != s->model_version) {
         s->model_version = v;
         ptb_render_offer(&s->render, &lm.m, lm.seq, lm.t_local_s, now);
+    }
+    unsigned nan = atomic_load_explicit(&s->link->nan_models[s->index], memory_order_relaxed);
+    if (nan != s->nan_seen) {
+        s->nan_seen = nan;
+        ptb_render_latch(&s->render, PTT_LATCH_NAN);
     }
     int link_ok = !atomic_load_explicit(&s->link->lost, memory_order_relaxed);
     unsigned arm = atomic_load_explicit(&s->link->arm_requests, memory_order_relaxed) + (unsigned)g_arm;

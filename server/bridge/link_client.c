@@ -1,6 +1,7 @@
 #include "link_client.h"
 
 #include <errno.h>
+#include <math.h>
 #include <poll.h>
 #include <stdio.h>
 #include <string.h>
@@ -75,6 +76,15 @@ static void on_pong(ptb_link_client *c, const ptb_ping *p, uint64_t t4)
 static void on_model(ptb_link_client *c, const ptb_msg *m, uint64_t now)
 {
     int d = m->h.device;
+    const double *nums = m->u.model.anchor_m;
+    int finite = 1;
+    /* anchor, anchor velocity, force, K and B: 21 consecutive doubles (checked in render.c). */
+    for (int i = 0; i < 21; i++) finite = finite && isfinite(nums[i]);
+    if (!finite) {
+        /* Counted here, where every model is seen: two models in one servo tick coalesce. */
+        atomic_fetch_add(&c->nan_models[d], 1);
+        return;
+    }
     /* Latest wins within a session; the servo sees one sequence across sessions, so that a
      * restarted server (counting from 1 again) is not mistaken for an old one. */
     if (c->have_model_seq[d] && (int32_t)(m->h.seq - c->model_seq[d]) <= 0) {
@@ -195,8 +205,8 @@ int ptb_link_client_start(ptb_link_client *c, const char *path, const char *toke
         snprintf(err, errsz, "link: the socket path must be 1..%zu characters", sizeof c->path - 1);
         return -1;
     }
-    if (strlen(token) == 0 || strlen(token) > PTB_TOKEN_LEN) {
-        snprintf(err, errsz, "link: the bridge token must be 1..%d characters", PTB_TOKEN_LEN);
+    if (strlen(token) == 0 || strlen(token) >= PTB_TOKEN_LEN) {
+        snprintf(err, errsz, "link: the bridge token must be 1..%d characters", PTB_TOKEN_LEN - 1);
         return -1;
     }
     if (!(state_rate_hz >= 200 && state_rate_hz <= 1000)) {

@@ -39,6 +39,7 @@ typedef struct {
     atomic_int lost;           /* was connected, then lost, not welcomed again */
     atomic_uint arm_requests;  /* ARM messages received */
     atomic_int rejected;       /* ptt_reject code of a refusal, 0 if none */
+    atomic_uint nan_models[PTB_MAX_DEVICES]; /* per device: models holding a non-finite number, not passed on */
     char reject_message[PTB_TEXT_LEN + 1];
     ptb_slot model[PTB_MAX_DEVICES]; /* written by the link thread */
     ptb_slot state[PTB_MAX_DEVICES]; /* written by the servo of each device */

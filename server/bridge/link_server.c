@@ -164,6 +164,10 @@ static void on_datagram(ptb_link_server *s, const uint8_t *buf, size_t n, const 
     uint64_t t_recv = ptb_now_ns();
     if (ptb_decode(buf, n, &m, err, sizeof err) < 0) {
         note_error(s, err);
+        /* A bridge speaking another version is told so rather than left saying HELLO. */
+        int hello_of_other_version = n >= 16 && memcmp(buf, "PTHB", 4) == 0 && buf[4] != PTB_VERSION &&
+                                     buf[5] == PTT_MSG_HELLO;
+        if (hello_of_other_version) reject(s, from, len, PTT_REJECT_VERSION, err);
         return;
     }
     if (m.h.type == PTT_MSG_HELLO) {
@@ -259,8 +263,8 @@ ptb_link_server *ptb_link_server_open(const ptb_link_server_def *def, char *err,
                  sizeof(((struct sockaddr_un *)0)->sun_path) - 1);
         return NULL;
     }
-    if (!def->token || !*def->token || strlen(def->token) > PTB_TOKEN_LEN) {
-        snprintf(err, errsz, "haptic link: the bridge token must be 1..%d characters", PTB_TOKEN_LEN);
+    if (!def->token || !*def->token || strlen(def->token) >= PTB_TOKEN_LEN) {
+        snprintf(err, errsz, "haptic link: the bridge token must be 1..%d characters", PTB_TOKEN_LEN - 1);
         return NULL;
     }
     ptb_link_server *s = calloc(1, sizeof *s);

@@ -15,7 +15,7 @@ typedef struct ptb_link_server ptb_link_server;
 
 typedef struct {
     const char *socket_path; /* created (mode 0600) and removed on close */
-    const char *token;       /* the bridge-role token a HELLO must carry; 1..32 bytes */
+    const char *token;       /* the bridge-role token a HELLO must carry; 1..127 bytes */
     uint32_t model_rate_hz;  /* announced in WELCOME */
     double peer_timeout_s;   /* a bridge silent this long is disconnected */
     int realtime;            /* 1: run the link thread SCHED_FIFO when the system allows it */

@@ -37,3 +37,7 @@ $(BRIDGE_UNIT:%.c=$(ASAN)/%): $(BRIDGE_LIB_ASAN)
 $(BRIDGE_UNIT:%.c=$(BUILD)/%.o): CFLAGS += -I$(BRIDGE_DIR)
 $(BRIDGE_UNIT:%.c=$(ASAN)/%.o): CFLAGS_BASE += -I$(BRIDGE_DIR)
 $(BRIDGE_UNIT:%.c=$(BUILD)/%) $(BRIDGE_UNIT:%.c=$(ASAN)/%): LDLIBS_ENGINE += $(BRIDGE_LDLIBS)
+
+# partusd embeds the server end of the link (server/haptic.c).
+$(BUILD)/partusd: $(BRIDGE_LIB)
+$(ASAN)/partusd: $(BRIDGE_LIB_ASAN)

@@ -13,7 +13,7 @@
 #define PTB_MAGIC 0x42485450u /* the bytes "PTHB" */
 #define PTB_VERSION 1
 #define PTB_MAX_DEVICES 2
-#define PTB_TOKEN_LEN 32 /* bytes, NUL-padded */
+#define PTB_TOKEN_LEN 128 /* bytes, NUL-padded; partusd's tokens are up to 127 characters */
 #define PTB_NAME_LEN 24
 #define PTB_TEXT_LEN 96
 #define PTB_MAX_MSG 512 /* no message is longer than this */

@@ -125,6 +125,12 @@ int ptb_render_arm(ptb_render *r, double now, int link_ok)
     return 0;
 }
 
+void ptb_render_latch(ptb_render *r, uint32_t reason)
+{
+    r->latch |= reason;
+    if (reason & PTT_LATCH_NAN) r->rejected_nan++;
+}
+
 static int finite3(const double *v) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }
 static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 

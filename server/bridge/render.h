@@ -90,6 +90,10 @@ int ptb_render_offer(ptb_render *r, const ptb_model *m, uint32_t seq, double mod
  * is up; returns 0, or -1 (nothing changed) otherwise. */
 int ptb_render_arm(ptb_render *r, double now, int link_ok);
 
+/* Latches the output to zero for a reason found outside the servo (bits of ptt_latch), e.g. a
+ * non-finite model the link received and did not pass on. */
+void ptb_render_latch(ptb_render *r, uint32_t reason);
+
 /* One servo tick. */
 void ptb_render_tick(ptb_render *r, const ptb_render_in *in, ptb_render_out *out);
 

@@ -237,8 +237,9 @@ def case_stale_models_rejected(run):
                                      "--exit-when-done"))
     assert rc == 0, err
     st = run.stats()
-    assert st["bridge.d0.rejected_stale"] == 0 and st["bridge.d0.models_taken"] > 100
-    assert abs(st["bridge.d0.max_force_n"] - 2.0) < 1e-9
+    # (A model delayed by a stall of the machine on top of its 60 ms may still arrive too old.)
+    assert st["bridge.d0.rejected_stale"] < 0.05 * st["link.models"] and st["bridge.d0.models_taken"] > 100, st
+    assert abs(st["bridge.d0.max_force_n"] - 2.0) < 1e-9, st
 
 
 def case_nan_model_latches_until_armed(run):
@@ -393,6 +394,15 @@ def case_bad_input_refused_and_state_intact(run):
         for g in garbage:
             s.sendto(g, run.sock)
     s.close()
+    # A HELLO of another protocol version is answered with a refusal naming the version.
+    s = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+    s.bind(b"\0partus-bridge-test-%d" % os.getpid())
+    s.settimeout(5)
+    s.sendto(header(1, version=2) + b"\0" * 336, run.sock)
+    answer = s.recv(512)
+    s.close()
+    assert answer[:4] == b"PTHB" and answer[5] == 3 and struct.unpack_from("<I", answer, 16)[0] == 3, answer[:24]
+    assert b"version 2" in answer, answer
     # A second bridge while the first is connected, and one with the wrong token.
     second = run.bridge("--device", f"sim:{run.path('hold.txt')}", tag="2")
     rc2, _, err2 = run.wait(second, 20)

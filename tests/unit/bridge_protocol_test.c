@@ -97,7 +97,7 @@ static void little_endian_layout(void)
     memcpy(&x, buf + 24, 8);
     CHECK_NEAR(x, 0.01, 0);
     CHECK_EQ_INT(ptb_encode(&(ptb_msg){.h = {.type = PTT_MSG_MODEL}}, buf), 200);
-    CHECK_EQ_INT(ptb_encode(&(ptb_msg){.h = {.type = PTT_MSG_HELLO}}, buf), 256);
+    CHECK_EQ_INT(ptb_encode(&(ptb_msg){.h = {.type = PTT_MSG_HELLO}}, buf), 352);
 }
 
 static int refused(const uint8_t *buf, size_t n, const char *expect)

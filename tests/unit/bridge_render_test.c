@@ -144,6 +144,14 @@ static void link_loss_device_error_and_nan_latch(void)
     CHECK_NEAR(norm3(o.force_n), 0, 0);
     CHECK_EQ_INT(r.rejected_nan, 1);
     CHECK_EQ_INT(r.model_seq, 1); /* the NaN model was never used */
+
+    /* A NaN the link saw (and did not pass on) latches the same way. */
+    armed_with(&r, &def, spring(100, 0, 0, 0));
+    ptb_render_latch(&r, PTT_LATCH_NAN);
+    o = tick_at(&r, 0.06, 0.01, 0, 0);
+    CHECK_EQ_INT(o.latch, PTT_LATCH_NAN);
+    CHECK_NEAR(norm3(o.force_n), 0, 0);
+    CHECK_EQ_INT(r.rejected_nan, 1);
 }
 
 static void stale_old_future_and_invalid_models_ignored(void)
