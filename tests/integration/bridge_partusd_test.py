@@ -1,9 +1,10 @@
 #!/usr/bin/python3
-"""partus-bridge against a real partusd: a simulated hand pushes the fetal head through a device
-on the neck bench (trunk held, NM03 neck, no scripted loads). The head turns in partusd; the
-device feels the neck resist; and the angle it reaches equals the one the neck bench reaches
-under the same load applied as a scenario load (the headless runner, an independent path through
-the engine). Killing partusd zeroes the force within the watchdog's 100 ms + ramp."""
+"""partus-bridge against a real partusd: simulated hands push the fetal head through one device
+(flexion) or two (axial rotation) on the neck bench (trunk held, NM03 neck, no scripted loads).
+The head turns in partusd; the devices feel the neck resist; and the angle and neck torque reached
+equal those the neck bench reaches under the same load applied as a scenario load (the headless
+runner, an independent path through the engine). Killing partusd zeroes the force within the
+watchdog's 100 ms + ramp."""
 import asyncio
 import json
 import math
@@ -57,8 +58,9 @@ def cross(a, b):
     return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
-def bench_angle(workdir, spec, force, torque, seconds):
-    """Flexion (deg) the neck bench reaches under a constant load on the head, headless."""
+def bench_run(workdir, spec, force, torque, seconds):
+    """The neck bench under a constant load on the head (at its centre of mass), headless: the
+    last row of the runner's metrics."""
     bench = dict(spec)
     bench["name"] = "neck-bench-load"
     bench["duration_s"] = seconds
@@ -69,40 +71,61 @@ def bench_angle(workdir, spec, force, torque, seconds):
     out = os.path.join(workdir, "bench-out")
     subprocess.run([os.path.join(BUILD, "partus"), "run", path, "--duration", str(seconds), "--out", out],
                    check=True, capture_output=True, timeout=300)
-    rows = read_csv(os.path.join(out, "metrics.csv"))
-    return rows[-1]["neck_flexion_deg"], rows[-1]["neck_torque_bend_nm"]
+    return read_csv(os.path.join(out, "metrics.csv"))[-1]
 
 
-async def push_the_head(bin_dir):
+def mean(rows, key):
+    return sum(r[key] for r in rows) / len(rows)
+
+
+async def push_the_head(bin_dir, grasps, pushes, angle, torque_key, bench_angle_key):
+    """Each device's hand pushes its grasp point on the head with a constant force (world axes)
+    until the head is at rest; returns nothing, asserts everything. angle / torque_key: the metric
+    of partusd the push turns; bench_angle_key: the same angle (deg) in the runner's metrics."""
     server_harness.PARTUSD = os.path.join(bin_dir, "partusd")
     workdir = tempfile.mkdtemp(prefix="bridge-partusd-")
     scen_dir, spec = quiet_bench(workdir)
     sock = os.path.join(workdir, "haptic.sock")
     trace = os.path.join(workdir, "trace.csv")
     d = Daemon(config={"scenario_dir": scen_dir,
-                       "haptic": {"socket": sock, "body": "head", "grasp_m": [GRASP], "model_rate_hz": 500}},
+                       "haptic": {"socket": sock, "body": "head", "grasp_m": grasps, "model_rate_hz": 500}},
                scenario="neck-haptic.json", workdir=workdir)
     d.start()
     bridge = None
     try:
-        script = os.path.join(workdir, "push.txt")
-        with open(script, "w") as f:
-            f.write(f"mode force\nmass 0.2\ndamping 2\nkey 0 0 0 0\nkey 0.5 0 0 0\nkey 1.5 0 0 {PUSH_N}\n"
-                    f"key 60 0 0 {PUSH_N}\ntail 0\n")
+        devices = []
+        for i, push in enumerate(pushes):
+            script = os.path.join(workdir, f"push{i}.txt")
+            p = " ".join(str(v) for v in push)
+            with open(script, "w") as f:
+                f.write(f"mode force\nmass 0.2\ndamping 2\nkey 0 0 0 0\nkey 0.5 0 0 0\nkey 1.5 {p}\nkey 60 {p}\ntail 0\n")
+            devices += ["--device", f"sim:{script}"]
         bridge = subprocess.Popen([os.path.join(bin_dir, "partus-bridge"), "--socket", sock, "--token", TOKENS["bridge"],
-                                   "--device", f"sim:{script}", "--trace", trace, "--stats",
-                                   os.path.join(workdir, "stats.txt")],
+                                   *devices, "--trace", trace, "--stats", os.path.join(workdir, "stats.txt")],
                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         c = await Client.connect(d.url(role="instructor"))
         # Let the push settle: the damped NM03 neck creeps towards rest with a time constant of
-        # about 1.2 s, so after 12 s of simulated push what is left is far below the tolerances.
-        while (await c.ok("get_metrics", {"session": 1}))["time_s"] < 14.0:
+        # about 1.2 s. Then take two readings 1 s of simulation apart that agree, with the servos
+        # rendering undisturbed in between (a loaded machine may stall a process now and then,
+        # and the watchdog ramps the force out, as it must): the forces are those of that window.
+        while (await c.ok("get_metrics", {"session": 1}))["time_s"] < 13.0:
             await asyncio.sleep(0.5)
-        state = await c.ok("get_state", {"session": 1})
-        metrics = await c.ok("get_metrics", {"session": 1})
-        t1 = metrics["time_s"]
-        while (metrics2 := await c.ok("get_metrics", {"session": 1}))["time_s"] < t1 + 1.0:
+        rows = []
+        for _ in range(20):
+            t_a = time.monotonic()
+            metrics = await c.ok("get_metrics", {"session": 1})
+            state = await c.ok("get_state", {"session": 1})
+            while (metrics2 := await c.ok("get_metrics", {"session": 1}))["time_s"] < metrics["time_s"] + 1.0:
+                await asyncio.sleep(0.2)
+            t_b = time.monotonic()
             await asyncio.sleep(0.2)
+            window = [r for r in read_csv(trace) if t_a <= r["t_s"] <= t_b]
+            steady = abs(metrics2[angle] - metrics[angle]) < 0.003 * abs(metrics[angle])
+            undisturbed = window and all(r["latch"] == 0 and 0 <= r["age_s"] < STALE_S for r in window)
+            if steady and undisturbed:
+                rows = window
+                break
+        assert rows, "the head never came to rest with the devices undisturbed"
         await c.close()
         d.proc.kill()
         t_kill = time.monotonic()
@@ -113,36 +136,34 @@ async def push_the_head(bin_dir):
         assert bridge.returncode == 0, err
         bridge = None
 
-        rows = read_csv(trace)
-        before = [r for r in rows if t_kill - 1.5 <= r["t_s"] <= t_kill - 0.05]
-        fx = sum(r["fx_n"] for r in before) / len(before)
-        fy = sum(r["fy_n"] for r in before) / len(before)
-        fz = sum(r["fz_n"] for r in before) / len(before)
-        # At rest the device holds the hand: it pushes back with the hand's force.
-        assert abs(fz + PUSH_N) < 0.03 * PUSH_N, f"device force z {fz} N against a {PUSH_N} N push"
-        assert abs(fx) < 0.05 and abs(fy) < 0.05, (fx, fy)
-        # The head turned in partusd (forwards: flexion) and has come to rest.
-        flex = metrics["neck_flexion_rad"]
-        assert abs(flex) > math.radians(1.0), f"the head turned only {math.degrees(flex)} deg"
-        assert abs(metrics2["neck_flexion_rad"] - flex) < 0.01 * abs(flex), \
-            f"the head is still moving: {flex} rad at {metrics['time_s']} s, {metrics2['neck_flexion_rad']} at {metrics2['time_s']} s"
-        # The force on the head is the coupling's, -F_device (scale 1 workspace); its torque about
-        # the head is what the neck resists. The same load as a scenario load, on the neck bench:
         head = next(b for b in state["bodies"] if b["name"] == "head")
         com_local = spec["bodies"][1].get("com_m", [0, 0, 0])
-        arm = rotate(head["quat_xyzw"], [GRASP[i] - com_local[i] for i in range(3)])
-        f_body = [-fx, -fy, -fz]
-        torque = cross(arm, f_body)
-        bench_deg, bench_torque = bench_angle(workdir, spec, f_body, torque, 20.0)
-        print(f"  device force {fz:.4f} N; flexion {math.degrees(flex):.3f} deg, neck torque "
-              f"{metrics['neck_torque_bend_nm']:.4f} N m; neck bench under the same load {bench_deg:.3f} deg, "
-              f"{bench_torque:.4f} N m", flush=True)
-        assert abs(math.degrees(flex) - bench_deg) < 0.01 * abs(bench_deg), \
-            f"haptic push: {math.degrees(flex):.3f} deg; neck bench under the same load: {bench_deg:.3f} deg"
-        assert abs(metrics["neck_torque_bend_nm"] - bench_torque) < 0.01 * abs(bench_torque), \
-            (metrics["neck_torque_bend_nm"], bench_torque)
+        f_total, torque = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+        for i, push in enumerate(pushes):
+            mine = [r for r in rows if r["device"] == i]
+            f_dev = [mean(mine, "fx_n"), mean(mine, "fy_n"), mean(mine, "fz_n")]
+            # At rest each device holds its hand: it pushes back with the hand's force.
+            for a in range(3):
+                assert abs(f_dev[a] + push[a]) < 0.03, f"device {i} force {f_dev} N against a push of {push} N"
+            # The force on the head is the coupling's, -F_device (scale 1 workspace).
+            f_body = [-v for v in f_dev]
+            arm = rotate(head["quat_xyzw"], [grasps[i][k] - com_local[k] for k in range(3)])
+            f_total = [f_total[k] + f_body[k] for k in range(3)]
+            torque = [torque[k] + v for k, v in enumerate(cross(arm, f_body))]
+        # The head turned in partusd.
+        turned = metrics[angle]
+        assert abs(turned) > math.radians(1.0), f"the head turned only {math.degrees(turned)} deg"
+        # What the devices feel is what the neck resists: the neck bench under the same load
+        # (as a scenario load through the headless runner) comes to the same angle and torque.
+        bench = bench_run(workdir, spec, f_total, torque, 20.0)
+        print(f"  {angle}: haptic {math.degrees(turned):.3f} deg, {metrics[torque_key]:.4f} N m; neck bench under "
+              f"the same load {bench[bench_angle_key]:.3f} deg, {bench[torque_key]:.4f} N m", flush=True)
+        assert abs(math.degrees(turned) - bench[bench_angle_key]) < 0.01 * abs(bench[bench_angle_key]), \
+            f"haptic push: {math.degrees(turned):.3f} deg; neck bench: {bench[bench_angle_key]:.3f} deg"
+        assert abs(metrics[torque_key] - bench[torque_key]) < 0.01 * abs(bench[torque_key]), \
+            (metrics[torque_key], bench[torque_key])
         # partusd killed: zero within 100 ms + the ramp, and latched.
-        after = [r for r in rows if r["t_s"] >= t_kill + STALE_S + RAMP_S]
+        after = [r for r in read_csv(trace) if r["t_s"] >= t_kill + STALE_S + RAMP_S]
         assert after and all(r["fx_n"] == 0 and r["fy_n"] == 0 and r["fz_n"] == 0 for r in after)
         assert all(int(r["latch"]) != 0 for r in after)
     finally:
@@ -153,12 +174,24 @@ async def push_the_head(bin_dir):
             d.stop(signal.SIGKILL)
 
 
+# One device at the vertex, pushed towards the face: flexion.
+FLEX = ([GRASP], [[0, 0, PUSH_N]], "neck_flexion_rad", "neck_torque_bend_nm", "neck_flexion_deg")
+# Two devices on either side of the head, pushed opposite ways: a couple about the neck's axis,
+# axial rotation (the thesis's two-handed side rotation).
+TWIST = ([[0.05, 0.05, 0], [-0.05, 0.05, 0]], [[0, 0, 2.5], [0, 0, -2.5]], "neck_axial_rad",
+         "neck_torque_twist_nm", "neck_axial_rotation_deg")
+
+
 async def pushing_the_head_moves_it_and_the_neck_resists():
-    await push_the_head(BUILD)
+    await push_the_head(BUILD, *FLEX)
+
+
+async def two_hands_turn_the_head():
+    await push_the_head(BUILD, *TWIST)
 
 
 async def pushing_the_head_under_asan():
-    await push_the_head(os.path.join(BUILD, "asan"))
+    await push_the_head(os.path.join(BUILD, "asan"), *FLEX)
 
 
 async def a_bridge_with_a_wrong_token_is_refused():
@@ -202,5 +235,6 @@ async def bad_config_case():
 bad_config_case.__name__ = "bad_haptic_config_is_refused"
 
 if __name__ == "__main__":
-    run_cases("bridge_partusd", [pushing_the_head_moves_it_and_the_neck_resists, pushing_the_head_under_asan,
+    run_cases("bridge_partusd", [pushing_the_head_moves_it_and_the_neck_resists, two_hands_turn_the_head,
+                                 pushing_the_head_under_asan,
                                  a_bridge_with_a_wrong_token_is_refused, bad_config_case])
