@@ -131,10 +131,10 @@ void pd_haptic_step(pd_session *s)
         ptb_state st;
         uint32_t have = ptb_link_server_state(H.link, dev, &st);
         if (have && !st.latch) {
-            double proxy[3], proxy_vel[3], f[3];
-            ptb_workspace_to_scene(&H.ws[dev], st.pos_m, proxy);
-            ptb_workspace_vel_to_scene(&H.ws[dev], st.vel_m_s, proxy_vel);
-            ptb_coupling_force(&H.cp[dev], proxy, proxy_vel, p, v, f);
+            /* The head gets the reaction to the coupling force as the servo rendered it (with the
+             * device's clamp, passivity controller and watchdog), so it feels what the hand feels. */
+            double f_dev[3] = {-st.force_n[0], -st.force_n[1], -st.force_n[2]}, f[3];
+            ptb_workspace_force_to_scene(&H.ws[dev], f_dev, f);
             /* For this one step; a full queue (scripted loads) drops it, the next step retries. */
             pt_apply_force(m, d, H.body, p, f, m->dt);
         }

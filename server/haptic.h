@@ -1,7 +1,8 @@
 /* partusd's end of the haptic bridge: the haptic link (server/bridge/link_server.h) and, on the
  * sim thread of the session the devices act on, a virtual coupling from each device's proxy to a
- * grasp point on a body (server/bridge/coupling.h). Each step the coupling force is applied to
- * the body and its linearisation is sent back for the bridge's servo. When the session starts
+ * grasp point on a body (server/bridge/coupling.h). The servo renders the coupling from its
+ * linearisation, sent back at the model rate; each step the body gets the reaction to the force
+ * the servo last rendered (reported in the device's state). When the session starts
  * stepping again after a pause (or for the first time) the bridge's latched servos are re-armed:
  * starting the simulation is the instructor's go-ahead. */
 #ifndef PARTUSD_HAPTIC_H

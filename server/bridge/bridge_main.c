@@ -81,6 +81,7 @@ static void servo(void *user, const ptb_sample *in, double force_n[3])
 
     ptb_state st = {.t_ns = now_ns, .buttons = in->buttons, .latch = ro.latch, .model_seq = s->render.model_seq};
     memcpy(st.pos_m, in->pos_m, sizeof st.pos_m);
+    memcpy(st.quat_xyzw, in->quat_xyzw, sizeof st.quat_xyzw);
     memcpy(st.vel_m_s, in->vel_m_s, sizeof st.vel_m_s);
     memcpy(st.force_n, ro.force_n, sizeof st.force_n);
     ptb_link_client_put_state(s->link, s->index, &st);

@@ -79,6 +79,12 @@ void ptb_workspace_force_to_device(const ptb_workspace *w, const double f_scene[
     f_dev[2] = w->scale[2] * v.z;
 }
 
+void ptb_workspace_force_to_scene(const ptb_workspace *w, const double f_dev[3], double f_scene[3])
+{
+    pt_vec3 v = ptu_v3(f_dev[0] / w->scale[0], f_dev[1] / w->scale[1], f_dev[2] / w->scale[2]);
+    ptu_v3_store(f_scene, ptu_m3_mulv(w->rot, v));
+}
+
 ptb_coupling ptb_coupling_for_device(const ptb_workspace *w, const ptb_caps *caps)
 {
     /* Seen from the device, K_dev = k S^2 and F_dev = S F: use the stiffest axis for the

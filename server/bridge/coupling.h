@@ -28,6 +28,8 @@ void ptb_workspace_vel_to_scene(const ptb_workspace *w, const double dev[3], dou
 void ptb_workspace_to_device(const ptb_workspace *w, const double scene[3], double dev[3]);
 void ptb_workspace_vel_to_device(const ptb_workspace *w, const double scene[3], double dev[3]);
 void ptb_workspace_force_to_device(const ptb_workspace *w, const double f_scene[3], double f_dev[3]);
+/* The inverse: a force on the device as the scene sees it, F_scene = R S^-1 F_dev. */
+void ptb_workspace_force_to_scene(const ptb_workspace *w, const double f_dev[3], double f_scene[3]);
 
 typedef struct {
     double k_n_per_m;   /* coupling stiffness, scene side */

@@ -14,6 +14,7 @@
 typedef struct {
     double t;           /* seconds since the servo started (device time) */
     double pos_m[3];
+    double quat_xyzw[4]; /* stylus orientation (identity when the backend senses none) */
     double vel_m_s[3];
     uint32_t buttons;   /* bit i = button i+1 */
     int fault;          /* nonzero: the device reported an error this tick */

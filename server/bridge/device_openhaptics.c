@@ -5,6 +5,7 @@
  * at the boundary (positions, velocities, workspace; N/mm and N*s/mm limits to N/m, N*s/m).
  * The constants below are those of the vendor's hdDefines.h (OpenHaptics 3.x). */
 #include <dlfcn.h>
+#include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,6 +29,7 @@ typedef HDCallbackCode (*HDSchedulerCallback)(void *);
 #define HD_CURRENT_BUTTONS 0x2000
 #define HD_CURRENT_POSITION 0x2050
 #define HD_CURRENT_VELOCITY 0x2051
+#define HD_CURRENT_TRANSFORM 0x2052
 #define HD_DEVICE_MODEL_TYPE 0x2501
 #define HD_USABLE_WORKSPACE_DIMENSIONS 0x2551
 #define HD_NOMINAL_MAX_STIFFNESS 0x2602
@@ -168,16 +170,50 @@ out:
 
 static void oh_caps(const ptb_device *d, ptb_caps *out) { *out = ((const oh_dev *)d->impl)->caps; }
 
+/* Unit quaternion (x, y, z, w) of the rotation part of a column-major 4x4 transform. */
+static void transform_quat(const double t[16], double q[4])
+{
+    /* r(i, j) = t[4 j + i] */
+    double r00 = t[0], r11 = t[5], r22 = t[10], tr = r00 + r11 + r22;
+    if (tr > 0) {
+        double s = 2.0 * sqrt(1.0 + tr);
+        q[3] = 0.25 * s;
+        q[0] = (t[6] - t[9]) / s;
+        q[1] = (t[8] - t[2]) / s;
+        q[2] = (t[1] - t[4]) / s;
+    } else if (r00 > r11 && r00 > r22) {
+        double s = 2.0 * sqrt(1.0 + r00 - r11 - r22);
+        q[3] = (t[6] - t[9]) / s;
+        q[0] = 0.25 * s;
+        q[1] = (t[4] + t[1]) / s;
+        q[2] = (t[8] + t[2]) / s;
+    } else if (r11 > r22) {
+        double s = 2.0 * sqrt(1.0 + r11 - r00 - r22);
+        q[3] = (t[8] - t[2]) / s;
+        q[0] = (t[4] + t[1]) / s;
+        q[1] = 0.25 * s;
+        q[2] = (t[9] + t[6]) / s;
+    } else {
+        double s = 2.0 * sqrt(1.0 + r22 - r00 - r11);
+        q[3] = (t[1] - t[4]) / s;
+        q[0] = (t[8] + t[2]) / s;
+        q[1] = (t[9] + t[6]) / s;
+        q[2] = 0.25 * s;
+    }
+}
+
 static HDCallbackCode oh_servo(void *arg)
 {
     oh_dev *o = arg;
-    double pos_mm[3], vel_mm[3];
+    double pos_mm[3], vel_mm[3], transform[16];
     int buttons = 0;
     hd.hdBeginFrame(o->h);
     hd.hdGetDoublev(HD_CURRENT_POSITION, pos_mm);
     hd.hdGetDoublev(HD_CURRENT_VELOCITY, vel_mm);
+    hd.hdGetDoublev(HD_CURRENT_TRANSFORM, transform);
     hd.hdGetIntegerv(HD_CURRENT_BUTTONS, &buttons);
     ptb_sample in = {.t = (double)(ptb_now_ns() - o->t0_ns) * 1e-9, .buttons = (uint32_t)buttons, .fault = o->fault};
+    transform_quat(transform, in.quat_xyzw);
     for (int i = 0; i < 3; i++) {
         in.pos_m[i] = pos_mm[i] * 1e-3;
         in.vel_m_s[i] = vel_mm[i] * 1e-3;

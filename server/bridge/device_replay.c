@@ -132,7 +132,8 @@ static void replay_tick(void *user, uint64_t n)
     double t = r->rows[0].t + (double)n * REPLAY_PERIOD_NS * 1e-9;
     while (r->at + 1 < r->n && r->rows[r->at + 1].t <= t) r->at++;
     const replay_row *row = &r->rows[r->at];
-    ptb_sample in = {.t = t - r->rows[0].t, .buttons = row->buttons, .done = r->at + 1 == r->n};
+    ptb_sample in = {.t = t - r->rows[0].t, .quat_xyzw = {0, 0, 0, 1}, .buttons = row->buttons,
+                     .done = r->at + 1 == r->n};
     memcpy(in.pos_m, row->pos, sizeof in.pos_m);
     memcpy(in.vel_m_s, row->vel, sizeof in.vel_m_s);
     double f[3];

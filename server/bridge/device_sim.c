@@ -43,7 +43,7 @@ static void sim_tick(void *user, uint64_t n)
     sim_dev *s = user;
     const ptb_script *sc = &s->script;
     double dt = SIM_PERIOD_NS * 1e-9;
-    ptb_sample in = {.t = (double)n * dt};
+    ptb_sample in = {.t = (double)n * dt, .quat_xyzw = {0, 0, 0, 1}};
     if (sc->mode == PTT_SCRIPT_PATH) {
         ptb_script_path(sc, in.t, s->pos, s->vel);
     }

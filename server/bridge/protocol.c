@@ -13,7 +13,7 @@ static size_t body_len(int type)
     case PTT_MSG_HELLO: return 8 + PTB_TOKEN_LEN + 8 + PTB_MAX_DEVICES * (PTB_NAME_LEN + 9 * 8);
     case PTT_MSG_WELCOME: return 16;
     case PTT_MSG_REJECT: return 4 + PTB_TEXT_LEN;
-    case PTT_MSG_STATE: return 8 + 9 * 8 + 16;
+    case PTT_MSG_STATE: return 8 + 13 * 8 + 16;
     case PTT_MSG_MODEL: return 16 + 21 * 8;
     case PTT_MSG_PING:
     case PTT_MSG_PONG: return 24;
@@ -125,6 +125,7 @@ size_t ptb_encode(const ptb_msg *m, uint8_t *buf)
     case PTT_MSG_STATE:
         w_u64(&c, m->u.state.t_ns);
         w_f64n(&c, m->u.state.pos_m, 3);
+        w_f64n(&c, m->u.state.quat_xyzw, 4);
         w_f64n(&c, m->u.state.vel_m_s, 3);
         w_f64n(&c, m->u.state.force_n, 3);
         w_u32(&c, m->u.state.buttons);
@@ -222,6 +223,7 @@ int ptb_decode(const uint8_t *buf, size_t len, ptb_msg *m, char *err, size_t err
     case PTT_MSG_STATE:
         m->u.state.t_ns = r_u64(&c);
         r_f64n(&c, m->u.state.pos_m, 3);
+        r_f64n(&c, m->u.state.quat_xyzw, 4);
         r_f64n(&c, m->u.state.vel_m_s, 3);
         r_f64n(&c, m->u.state.force_n, 3);
         m->u.state.buttons = r_u32(&c);

@@ -81,6 +81,7 @@ typedef struct {
 typedef struct {
     uint64_t t_ns;         /* bridge clock, when the device was sampled */
     double pos_m[3];       /* device frame */
+    double quat_xyzw[4];   /* stylus orientation in the device frame (identity if not sensed) */
     double vel_m_s[3];
     double force_n[3];     /* what the servo commanded at that tick */
     uint32_t buttons;      /* bit i = button i+1 */

@@ -116,12 +116,28 @@ int ptb_render_offer(ptb_render *r, const ptb_model *m, uint32_t seq, double mod
     return PTT_MODEL_TAKEN;
 }
 
+/* Energy the model in use holds at the last position, at least: a spring stretched while the
+ * output was latched gives it back as the hand returns (|F|^2 / 2 lambda_max <= F K^-1 F / 2). */
+static double stored_energy(const ptb_render *r)
+{
+    if (!r->have_prev) return 0;
+    double ev[3], kx[3], f[3];
+    ptb_sym3_eigenvalues(r->to.k, ev);
+    if (!(ev[2] > 0)) return 0;
+    ptb_sym3_mulv(r->to.k, r->prev_pos, kx);
+    for (int i = 0; i < 3; i++) f[i] = r->to.c[i] - kx[i];
+    double f2 = f[0] * f[0] + f[1] * f[1] + f[2] * f[2], fmax = r->def.max_force_n;
+    if (f2 > fmax * fmax) f2 = fmax * fmax;
+    double e = 0.5 * f2 / ev[2];
+    return e < r->def.energy_max_j ? e : r->def.energy_max_j;
+}
+
 int ptb_render_arm(ptb_render *r, double now, int link_ok)
 {
     if (!link_ok || !r->have_model || now - r->model_t > r->def.stale_s) return -1;
     r->latch = 0;
     r->armed_t = now;
-    r->energy_j = 0;
+    r->energy_j = stored_energy(r);
     return 0;
 }
 

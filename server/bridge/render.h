@@ -87,7 +87,8 @@ void ptb_render_init(ptb_render *r, const ptb_render_def *def);
 int ptb_render_offer(ptb_render *r, const ptb_model *m, uint32_t seq, double model_t, double now);
 
 /* Clears the latch and ramps the force back in, when the model in use is fresh and the link
- * is up; returns 0, or -1 (nothing changed) otherwise. */
+ * is up; returns 0, or -1 (nothing changed) otherwise. The observer's reserve restarts at the
+ * energy the model's spring holds at the hand's position. */
 int ptb_render_arm(ptb_render *r, double now, int link_ok);
 
 /* Latches the output to zero for a reason found outside the servo (bits of ptt_latch), e.g. a

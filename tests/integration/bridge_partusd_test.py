@@ -27,9 +27,15 @@ GRASP = [0.0, 0.1, 0.0]      # head frame: 10 cm above the foramen magnum
 
 
 def read_csv(path):
+    """Rows of a CSV file with a header; a last line still being written is left out."""
+    rows = []
     with open(path) as f:
         header = f.readline().strip().split(",")
-        return [dict(zip(header, map(float, line.split(",")))) for line in f if line.strip()]
+        for line in f:
+            if not line.endswith("\n") or len(line.split(",")) != len(header):
+                break
+            rows.append(dict(zip(header, map(float, line.split(",")))))
+    return rows
 
 
 def quiet_bench(workdir):

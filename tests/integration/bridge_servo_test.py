@@ -386,10 +386,10 @@ def case_bad_input_refused_and_state_intact(run):
     bridge = run.bridge("--device", f"sim:{run.write('hold.txt', hold_script(60))}")
     time.sleep(1.0)
     s = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
-    garbage = [b"", b"x", b"\0" * 15, header(4)[:-1], header(4) + b"\0" * 95,  # STATE one byte short
-               header(4, magic=b"XXXX") + b"\0" * 96, header(4, version=9) + b"\0" * 96,
-               header(77) + b"\0" * 96, header(4, device=5) + b"\0" * 96, b"\xff" * 1000,
-               header(4, session=12345) + b"\0" * 96, header(5) + b"\0" * 184]
+    garbage = [b"", b"x", b"\0" * 15, header(4)[:-1], header(4) + b"\0" * 127,  # STATE one byte short
+               header(4, magic=b"XXXX") + b"\0" * 128, header(4, version=9) + b"\0" * 128,
+               header(77) + b"\0" * 128, header(4, device=5) + b"\0" * 128, b"\xff" * 1000,
+               header(4, session=12345) + b"\0" * 128, header(5) + b"\0" * 184]
     for _ in range(20):
         for g in garbage:
             s.sendto(g, run.sock)

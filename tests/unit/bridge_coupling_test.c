@@ -63,6 +63,9 @@ static void power_is_the_same_on_both_sides(void)
     double p_dev = f_dev[0] * v_dev[0] + f_dev[1] * v_dev[1] + f_dev[2] * v_dev[2];
     double p_scene = f_scene[0] * v_scene[0] + f_scene[1] * v_scene[1] + f_scene[2] * v_scene[2];
     CHECK_NEAR(p_dev, p_scene, 1e-14);
+    double back[3];
+    ptb_workspace_force_to_scene(&w, f_dev, back);
+    for (int i = 0; i < 3; i++) CHECK_NEAR(back[i], f_scene[i], 1e-14);
 }
 
 static void model_equals_the_coupling_it_linearises(void)

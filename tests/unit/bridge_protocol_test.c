@@ -35,7 +35,8 @@ static ptb_msg sample(int type)
         strcpy(m.u.reject.message, "the token is not the bridge token");
         break;
     case PTT_MSG_STATE:
-        m.u.state = (ptb_state){.t_ns = 5, .pos_m = {0.01, -0.02, 0.03}, .vel_m_s = {1e-3, 2e-3, -3e-3},
+        m.u.state = (ptb_state){.t_ns = 5, .pos_m = {0.01, -0.02, 0.03}, .quat_xyzw = {0, 0.6, 0, 0.8},
+                                .vel_m_s = {1e-3, 2e-3, -3e-3},
                                 .force_n = {-1.5, 0.25, 3.0}, .buttons = 2, .latch = PTT_LATCH_LINK, .model_seq = 99};
         break;
     case PTT_MSG_MODEL:
@@ -92,10 +93,12 @@ static void little_endian_layout(void)
     CHECK_EQ_INT(buf[11], 0xA1);
     CHECK_EQ_INT(buf[12], 77);
     m = sample(PTT_MSG_STATE);
-    CHECK_EQ_INT(ptb_encode(&m, buf), 112);
+    CHECK_EQ_INT(ptb_encode(&m, buf), 144);
     double x;
     memcpy(&x, buf + 24, 8);
     CHECK_NEAR(x, 0.01, 0);
+    memcpy(&x, buf + 72, 8); /* quaternion w, after x y z at 48, 56, 64 */
+    CHECK_NEAR(x, 0.8, 0);
     CHECK_EQ_INT(ptb_encode(&(ptb_msg){.h = {.type = PTT_MSG_MODEL}}, buf), 200);
     CHECK_EQ_INT(ptb_encode(&(ptb_msg){.h = {.type = PTT_MSG_HELLO}}, buf), 352);
 }

@@ -89,6 +89,8 @@ static void watchdog_ramps_then_latches(void)
     CHECK_NEAR(tick_at(&r, 0.301, 0.01, 0, 0).force_n[0], 0.0, 0);
     /* Arming brings it back, ramped in over 50 ms. */
     CHECK_EQ_INT(ptb_render_arm(&r, 0.302, 1), 0);
+    /* The reserve restarts at what the 100 N/m spring holds 1 cm out: |F|^2 / 2k = 5 mJ. */
+    CHECK_NEAR(r.energy_j, 0.005, 1e-12);
     o = tick_at(&r, 0.327, 0.01, 0, 0);
     CHECK_EQ_INT(o.latch, 0);
     CHECK_NEAR(o.gain, 0.5, 1e-9);
