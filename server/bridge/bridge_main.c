@@ -25,6 +25,7 @@ typedef struct {
     ptb_trace *trace;
     uint32_t model_version;
     unsigned arm_seen;
+    unsigned nan_seen;
     double arm_until; /* an arm request keeps trying until then */
     atomic_int done;
     /* servo thread only; read after stop */
@@ -52,6 +53,11 @@ static void servo(void *user, const ptb_sample *in, double force_n[3])
         s->model_version = v;
         ptb_render_offer(&s->render, &lm.m, lm.seq, lm.t_local_s, now);
     }
+    unsigned nan = atomic_load_explicit(&s->link->nan_models[s->index], memory_order_relaxed);
+    if (nan != s->nan_seen) {
+        s->nan_seen = nan;
+        ptb_render_latch(&s->render, PTT_LATCH_NAN);
+    }
     int link_ok = !atomic_load_explicit(&s->link->lost, memory_order_relaxed);
     unsigned arm = atomic_load_explicit(&s->link->arm_requests, memory_order_relaxed) + (unsigned)g_arm;
     if (arm != s->arm_seen) {
@@ -75,6 +81,7 @@ static void servo(void *user, const ptb_sample *in, double force_n[3])
 
     ptb_state st = {.t_ns = now_ns, .buttons = in->buttons, .latch = ro.latch, .model_seq = s->render.model_seq};
     memcpy(st.pos_m, in->pos_m, sizeof st.pos_m);
+    memcpy(st.quat_xyzw, in->quat_xyzw, sizeof st.quat_xyzw);
     memcpy(st.vel_m_s, in->vel_m_s, sizeof st.vel_m_s);
     memcpy(st.force_n, ro.force_n, sizeof st.force_n);
     ptb_link_client_put_state(s->link, s->index, &st);

@@ -89,6 +89,8 @@ static void watchdog_ramps_then_latches(void)
     CHECK_NEAR(tick_at(&r, 0.301, 0.01, 0, 0).force_n[0], 0.0, 0);
     /* Arming brings it back, ramped in over 50 ms. */
     CHECK_EQ_INT(ptb_render_arm(&r, 0.302, 1), 0);
+    /* The reserve restarts at what the 100 N/m spring holds 1 cm out: |F|^2 / 2k = 5 mJ. */
+    CHECK_NEAR(r.energy_j, 0.005, 1e-12);
     o = tick_at(&r, 0.327, 0.01, 0, 0);
     CHECK_EQ_INT(o.latch, 0);
     CHECK_NEAR(o.gain, 0.5, 1e-9);
@@ -144,6 +146,14 @@ static void link_loss_device_error_and_nan_latch(void)
     CHECK_NEAR(norm3(o.force_n), 0, 0);
     CHECK_EQ_INT(r.rejected_nan, 1);
     CHECK_EQ_INT(r.model_seq, 1); /* the NaN model was never used */
+
+    /* A NaN the link saw (and did not pass on) latches the same way. */
+    armed_with(&r, &def, spring(100, 0, 0, 0));
+    ptb_render_latch(&r, PTT_LATCH_NAN);
+    o = tick_at(&r, 0.06, 0.01, 0, 0);
+    CHECK_EQ_INT(o.latch, PTT_LATCH_NAN);
+    CHECK_NEAR(norm3(o.force_n), 0, 0);
+    CHECK_EQ_INT(r.rejected_nan, 1);
 }
 
 static void stale_old_future_and_invalid_models_ignored(void)
