@@ -1,0 +1,246 @@
+// The Partus viewer: connects with the token from the URL, follows one session (?session=N or
+// the first), draws its scene and plots, and gives instructors the control panel.
+import 'uplot/dist/uPlot.min.css';
+import './style.css';
+import { Connection, ServerError } from './connection.js';
+import { SceneView } from './scene.js';
+import { Plots } from './plots.js';
+import { Series } from './series.js';
+import { Timeline } from './timeline.js';
+import { Panel } from './panel.js';
+import { movementOf } from './cardinal.js';
+import { resolveQuantities, positionName, stationWords, metricIndex } from './quantities.js';
+
+const PLOT_INTERVAL_MS = 200;
+const SLOW_FRAMES_HZ = 10;
+const LOW_FPS = 24;
+
+const $ = (id) => document.getElementById(id);
+const params = new URLSearchParams(location.search);
+const wsUrl = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/?token=${encodeURIComponent(params.get('token') || '')}`;
+
+const state = {
+  role: null, session: params.get('session') ? Number(params.get('session')) : null,
+  scene: null, running: false, frames: 0, lastSeq: 0, simTime: 0,
+  frameTimes: [], frameHz: 0, fps: 0, errors: [], startRotation: null, lowDetail: false,
+};
+const series = new Series();
+const view = new SceneView($('view'), $('legend'), (e) => notify(e));
+const plots = new Plots($('plots'));
+const timeline = new Timeline($('timeline'));
+let panel = null;
+let metricNames = [];
+let quantities = resolveQuantities([]);
+plots.setQuantities(quantities);
+
+function notify(err, kind = 'error') {
+  const text = err instanceof ServerError ? `${err.op ? `${err.op}: ` : ''}${err.message}` : String(err.message || err);
+  state.errors.push(text);
+  const li = document.createElement('li');
+  li.className = kind;
+  li.textContent = text;
+  $('notices').prepend(li);
+  while ($('notices').children.length > 5) $('notices').lastChild.remove();
+  setTimeout(() => li.remove(), kind === 'error' ? 12000 : 4000);
+}
+
+function setStatus(text, cls) {
+  $('conn').textContent = text;
+  $('conn').className = cls;
+}
+
+const conn = new Connection(wsUrl, {
+  open: () => { setStatus('connected', 'ok'); resync().catch(notify); },
+  close: (info) => {
+    setStatus(`reconnecting in ${(info.retryMs / 1000).toFixed(1)} s (${info.reason || `code ${info.code}`})`, 'bad');
+  },
+  event: onEvent,
+  frame: onFrame,
+  error: (e) => notify(e),
+});
+
+// After every (re)connection: who am I, which session, then the scene and the latest frame.
+async function resync() {
+  const hello = await conn.request('hello', { client: 'partus-web' });
+  setRole(hello.role, hello.ops || []);
+  let sessions = hello.sessions || [];
+  if (state.role === 'instructor') {
+    const { scenarios } = await conn.request('list_scenarios');
+    panel.setScenarios(scenarios.map((s) => s.name), sessions[0]?.scenario);
+  }
+  while (!sessions.some((s) => s.state === 'ready' || s.state === 'replay')) {
+    $('session').textContent = 'waiting for a session';
+    await new Promise((r) => setTimeout(r, 1000));
+    if (!conn.connected) return;
+    ({ sessions } = await conn.request('list_sessions'));
+  }
+  const chosen = sessions.find((s) => s.session === state.session) || sessions[0];
+  state.session = chosen.session;
+  state.running = chosen.running;
+  await conn.request('subscribe', { session: state.session });
+  $('session').textContent = `session ${state.session}: ${chosen.scenario}`;
+  if (panel) {
+    panel.setRunning(state.running);
+    await refreshParams();
+  }
+}
+
+async function refreshParams() {
+  const { params: list } = await conn.request('get_params', { session: state.session });
+  panel.setParams(list);
+}
+
+function setRole(role, ops) {
+  state.role = role;
+  $('role').textContent = role;
+  document.body.dataset.role = role;
+  const controls = role === 'instructor' || ops.includes('set_param');
+  if (controls && !panel) {
+    panel = new Panel($('panel'), {
+      load: (name) => command('load_scenario', { session: state.session, scenario: name }).then(() => refreshParams()),
+      run: (op) => command(op === 'start' && state.simTime > 0 ? 'resume' : op, { session: state.session }),
+      setParam: (path, value) => command('set_param', { session: state.session, path, value })
+        .then((r) => panel.showValue(path, r.value), () => refreshParams()),
+      push: (body, force, duration) => {
+        const b = view.bodyByName(body);
+        const point = b ? b.position.toArray() : [0, 0, 0];
+        return command('apply_force', { session: state.session, body, point, force, duration });
+      },
+    });
+  }
+  $('panel').hidden = !controls;
+}
+
+// Commands from the panel: errors are shown in words; the promise still rejects for callers.
+function command(op, args) {
+  const p = conn.request(op, args);
+  p.then(() => notify(`${op}: done`, 'info'), (e) => notify(e));
+  return p;
+}
+
+function onEvent(msg) {
+  if (msg.session && state.session && msg.session !== state.session) return;
+  if (msg.event === 'scene') { setScene(msg.data); return; }
+  if (msg.event === 'state') {
+    state.running = !!msg.data.running;
+    if (panel) panel.setRunning(state.running);
+    if (msg.data.change === 'reset' || msg.data.change === 'restore') { timeline.reset(); state.startRotation = null; }
+    return;
+  }
+  const movement = movementOf(msg);
+  if (movement) timeline.light(movement, msg.t ?? state.simTime, msg.data?.why || msg.data?.message);
+}
+
+function setScene(desc) {
+  state.scene = desc;
+  metricNames = desc.metrics || [];
+  quantities = resolveQuantities(metricNames);
+  series.reset(metricNames);
+  timeline.reset();
+  state.startRotation = null;
+  plots.setQuantities(quantities);
+  view.setScene(desc);
+  if (panel) panel.setBodies((desc.bodies || []).filter((b) => !b.fixed).map((b) => b.name));
+}
+
+function onFrame(frame) {
+  const now = performance.now();
+  state.frames++;
+  state.lastSeq = frame.header.seq;
+  state.simTime = frame.header.simTime;
+  state.frameTimes.push(now);
+  while (state.frameTimes.length > 1 && now - state.frameTimes[0] > 2000) state.frameTimes.shift();
+  if (frame.metrics) series.push(frame.header.simTime, frame.metrics);
+  latestMetrics = frame.metrics;
+  // Poses and tissues of the newest frame only are drawn, at the next display refresh.
+  latestFrame = frame;
+}
+let latestMetrics = null, latestFrame = null;
+
+function describePosition() {
+  const m = latestMetrics;
+  if (!m) return '';
+  const q = quantities.rotation;
+  const parts = [];
+  if (q.index >= 0 && q.name !== 'neck_axial_rad') {
+    const deg = m[q.index] * q.scale;
+    if (state.startRotation === null) state.startRotation = deg;
+    const from = positionName(state.startRotation), to = positionName(deg);
+    parts.push(from === to ? to : `${from} -> ${to}`);
+  }
+  const st = metricIndex(metricNames, ['head_station_cm', 'station_cm']);
+  if (st >= 0) parts.push(stationWords(m[st]));
+  if (!parts.length) {
+    const angles = ['flexion', 'rotation', 'lateral'].map((k) => quantities[k]).filter((x) => x.index >= 0);
+    return angles.map((x) => `${x.title.toLowerCase()} ${(m[x.index] * x.scale).toFixed(1)} ${x.unit}`).join(', ');
+  }
+  return parts.join(', ');
+}
+
+// Rendering follows the display; plots and the status line refresh a few times a second.
+let lastPlot = 0, fpsCount = 0, fpsT = performance.now(), lowSince = 0;
+function tick(now) {
+  if (latestFrame) { view.applyFrame(latestFrame); latestFrame = null; }
+  if (view.render()) fpsCount++;
+  if (now - fpsT >= 1000) {
+    state.fps = (fpsCount * 1000) / (now - fpsT);
+    fpsCount = 0; fpsT = now;
+    const n = state.frameTimes.length;
+    state.frameHz = n > 1 ? ((n - 1) * 1000) / (state.frameTimes[n - 1] - state.frameTimes[0]) : 0;
+    adaptQuality(now);
+  }
+  if (now - lastPlot > PLOT_INTERVAL_MS) {
+    lastPlot = now;
+    plots.update(series);
+    $('time').textContent = `t = ${state.simTime.toFixed(2)} s`;
+    $('position').textContent = describePosition();
+    $('rate').textContent = `${state.fps.toFixed(0)} fps, ${state.frameHz.toFixed(0)} frames/s, ${(conn.lastFrameBytes / 1024).toFixed(1)} KiB/frame`;
+  }
+  requestAnimationFrame(tick);
+}
+
+// Frames arriving faster than we draw them: lower the resolution first, then keep it low.
+function adaptQuality(now) {
+  const slow = state.frameHz > 0 && state.frameHz < SLOW_FRAMES_HZ;
+  const busy = state.fps > 0 && state.fps < LOW_FPS && state.frameHz > state.fps;
+  if (busy) {
+    if (!lowSince) lowSince = now;
+    if (now - lowSince > 2000 && view.pixelRatio > 0.5) { view.setPixelRatio(view.pixelRatio / 2); lowSince = 0; }
+  } else lowSince = 0;
+  state.lowDetail = view.pixelRatio < Math.min(2, window.devicePixelRatio || 1);
+  $('quality').textContent = slow ? `slow link: ${state.frameHz.toFixed(1)} frames/s` : state.lowDetail ? 'reduced resolution' : '';
+}
+
+function download(name, href) {
+  const a = document.createElement('a');
+  a.href = href; a.download = name;
+  document.body.append(a); a.click(); a.remove();
+}
+
+$('csv').onclick = () => {
+  const url = URL.createObjectURL(new Blob([series.csv()], { type: 'text/csv' }));
+  download(`partus-session${state.session}-series.csv`, url);
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+};
+$('png').onclick = () => download(`partus-session${state.session}-t${state.simTime.toFixed(2)}.png`, view.png());
+for (const b of document.querySelectorAll('[data-preset]')) b.onclick = () => view.setPreset(b.dataset.preset);
+for (const c of document.querySelectorAll('[data-show]')) c.onchange = () => view.setShown(c.dataset.show, c.checked);
+
+// Read-only status for scripts and tests driving the page.
+window.partus = {
+  get status() {
+    return { role: state.role, session: state.session, connected: conn.connected, connects: conn.connects,
+             frames: state.frames, seq: state.lastSeq, simTime: state.simTime, running: state.running,
+             fps: state.fps, frameHz: state.frameHz, frameBytes: conn.lastFrameBytes, samples: series.length,
+             plotPoints: Object.fromEntries([...plots.plots.keys()].map((k) => [k, plots.points(k)])),
+             bodies: view.bodies.map((b) => b.name), metrics: metricNames, errors: state.errors.slice(),
+             movements: timeline.lit(), renders: view.renders, pixelRatio: view.pixelRatio };
+  },
+  pixelStats: () => view.pixelStats(),
+  csv: () => series.csv(),
+  request: (op, args) => conn.request(op, args),
+  dropConnection: () => conn.drop(),
+};
+
+conn.start();
+requestAnimationFrame(tick);

@@ -1,0 +1,46 @@
+// What the plots show, found in whatever metrics the scene lists. Each quantity takes the first
+// metric name it knows; names carry their SI unit as a suffix (_m, _rad, _n), converted here to
+// the units of the thesis's figures (mm, degrees, N).
+const DEG = 180 / Math.PI;
+
+export const QUANTITIES = [
+  { key: 'descent', title: 'Descent', unit: 'mm', names: ['head_descent_m', 'descent_m'], scale: 1000 },
+  { key: 'rotation', title: 'Rotation (0 = LOT, 90 = OA)', unit: 'deg', names: ['head_rotation_rad', 'rotation_rad'], scale: DEG },
+  { key: 'rotation', title: 'Axial rotation of the neck', unit: 'deg', names: ['neck_axial_rad'], scale: DEG },
+  { key: 'flexion', title: 'Flexion (+) / extension (-)', unit: 'deg', names: ['head_flexion_rad', 'neck_flexion_rad'], scale: DEG },
+  { key: 'lateral', title: 'Lateral bending', unit: 'deg', names: ['head_lateral_rad', 'neck_lateral_rad'], scale: DEG },
+  { key: 'force', title: 'Expulsion force', unit: 'N', names: ['expulsion_force_n'], scale: 1 },
+];
+
+export const PLOT_KEYS = ['descent', 'rotation', 'flexion', 'lateral', 'force'];
+
+// For each plot key: {title, unit, index (into the metrics block) or -1, scale}.
+export function resolveQuantities(metricNames) {
+  const out = {};
+  for (const key of PLOT_KEYS) {
+    out[key] = { key, title: QUANTITIES.find((q) => q.key === key).title, unit: '', index: -1, scale: 1 };
+    for (const q of QUANTITIES.filter((c) => c.key === key)) {
+      const name = q.names.find((n) => metricNames.includes(n));
+      if (name) { out[key] = { key, title: q.title, unit: q.unit, index: metricNames.indexOf(name), scale: q.scale, name }; break; }
+    }
+  }
+  return out;
+}
+
+// Occiput direction in the transverse plane (0 deg = LOT, 90 = OA, 180 = ROT, -90 = OP) in words.
+const POSITIONS = ['LOT', 'LOA', 'OA', 'ROA', 'ROT', 'ROP', 'OP', 'LOP'];
+export function positionName(rotationDeg) {
+  const k = Math.round((((rotationDeg % 360) + 360) % 360) / 45) % 8;
+  return POSITIONS[k];
+}
+
+// Station in cm relative to the interspinous plane, as clinicians say it: -2, 0, +3.
+export function stationWords(stationCm) {
+  const s = Math.round(stationCm);
+  return `station ${s > 0 ? '+' : ''}${s}`;
+}
+
+export function metricIndex(metricNames, candidates) {
+  for (const n of candidates) { const i = metricNames.indexOf(n); if (i >= 0) return i; }
+  return -1;
+}

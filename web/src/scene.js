@@ -1,0 +1,195 @@
+// The 3-D view: whatever bodies and tissues the scene message lists, posed by the frames, in the
+// pelvis frame (+y cranial along the inlet axis, +z anterior, +x maternal left; metres).
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { makeBody } from './bodies.js';
+import { Tissue } from './tissues.js';
+import { drawLegend } from './colormap.js';
+
+const PRESETS = {
+  front: { dir: [0, 0, 1], up: [0, 1, 0] },
+  side: { dir: [1, 0, 0], up: [0, 1, 0] },
+  top: { dir: [0, 1, 0], up: [0, 0, 1] },
+};
+const CONTACT_GLOW_N = 50; // contact force at which a body glows fully red
+
+export class SceneView {
+  constructor(canvas, legend, onError) {
+    this.canvas = canvas;
+    this.legend = legend;
+    this.onError = onError;
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
+    this.renderer.setClearColor(0x1d2330);
+    this.pixelRatio = Math.min(2, window.devicePixelRatio || 1);
+    this.renderer.setPixelRatio(this.pixelRatio);
+    this.scene = new THREE.Scene();
+    this.camera = new THREE.PerspectiveCamera(35, 1, 0.005, 20);
+    this.controls = new OrbitControls(this.camera, canvas);
+    this.controls.addEventListener('change', () => { this.dirty = true; });
+    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x445566, 1.6));
+    const key = new THREE.DirectionalLight(0xffffff, 1.8);
+    key.position.set(0.6, 1.0, 0.9);
+    this.scene.add(key);
+    this.grid = new THREE.GridHelper(0.6, 12, 0x556070, 0x343c4a);
+    this.grid.position.y = -0.25;
+    this.scene.add(this.grid);
+    this.root = new THREE.Group();
+    this.scene.add(this.root);
+    this.bodies = [];
+    this.tissues = new Map();
+    this.show = { bones: true, tissues: true, fetus: true };
+    this.follow = null;
+    this.dirty = true;
+    this.renders = 0;
+    this.legendMax = 0;
+    this.setPreset('front');
+    new ResizeObserver(() => this.resize()).observe(canvas.parentElement);
+    this.resize();
+  }
+
+  resize() {
+    const el = this.canvas.parentElement;
+    const w = Math.max(1, el.clientWidth), h = Math.max(1, el.clientHeight);
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+    this.dirty = true;
+  }
+
+  setPixelRatio(r) {
+    this.pixelRatio = r;
+    this.renderer.setPixelRatio(r);
+    this.resize();
+  }
+
+  // Builds the objects of a scene description (the "scene" event's data).
+  setScene(desc) {
+    this.root.clear();
+    this.bodies = [];
+    this.tissues.clear();
+    this.metricIndex = {};
+    const metrics = desc.metrics || [];
+    for (const b of desc.bodies || []) {
+      const obj = makeBody(b, this.onError);
+      obj.userData.contact = Math.max(metrics.indexOf(`contact_${b.name}_n`), metrics.indexOf(`${b.name}_contact_n`));
+      this.root.add(obj);
+      this.bodies.push(obj);
+    }
+    for (const t of desc.tissues || []) {
+      const tissue = new Tissue(t);
+      this.tissues.set(t.id, tissue);
+      this.root.add(tissue.group);
+      if (t.mesh_url) tissue.load(t.mesh_url).then(() => { this.dirty = true; }, this.onError);
+    }
+    this.legend.hidden = this.tissues.size === 0;
+    this.applyVisibility();
+    this.framed = false;
+    this.dirty = true;
+  }
+
+  applyVisibility() {
+    for (const b of this.bodies) b.visible = b.userData.bone ? this.show.bones : this.show.fetus;
+    for (const t of this.tissues.values()) t.group.visible = this.show.tissues;
+    this.dirty = true;
+  }
+
+  setShown(what, on) { this.show[what] = on; this.applyVisibility(); }
+
+  bodyByName(name) { return this.bodies.find((b) => b.name === name) || null; }
+
+  // frame: a decoded partus.v1 frame (poses, displacements, metrics).
+  applyFrame(frame) {
+    const p = frame.poses;
+    for (let i = 0; p && i < Math.min(frame.nbody, this.bodies.length); i++) {
+      const o = this.bodies[i];
+      o.position.set(p[7 * i], p[7 * i + 1], p[7 * i + 2]);
+      o.quaternion.set(p[7 * i + 3], p[7 * i + 4], p[7 * i + 5], p[7 * i + 6]);
+      const k = o.userData.contact;
+      if (k >= 0 && frame.metrics) {
+        const glow = Math.min(1, Math.abs(frame.metrics[k]) / CONTACT_GLOW_N);
+        o.userData.material.emissive.setRGB(0.8 * glow, 0.05 * glow, 0.05 * glow);
+      }
+    }
+    let max = 0;
+    const scale = Math.max(this.legendMax, 1e-3);
+    for (const [id, disp] of frame.displacements || []) {
+      const t = this.tissues.get(id);
+      if (t && disp && this.show.tissues) max = Math.max(max, t.update(disp, scale));
+    }
+    // The legend's top only grows (in 1 mm steps) so colours stay comparable across frames.
+    if (max > this.legendMax) {
+      this.legendMax = Math.ceil(max * 1000) / 1000;
+      drawLegend(this.legend, this.legendMax * 1000);
+    }
+    // The camera frames the bodies where the first frame puts them.
+    if (!this.framed) { this.framed = true; this.frameBounds(); }
+    if (this.follow) this.followBody();
+    this.dirty = true;
+  }
+
+  frameBounds() {
+    const box = new THREE.Box3().setFromObject(this.root);
+    this.radius = box.isEmpty() ? 0.2 : Math.max(0.08, box.getBoundingSphere(new THREE.Sphere()).radius);
+    this.centre = box.isEmpty() ? new THREE.Vector3() : box.getCenter(new THREE.Vector3());
+    if (this.preset && !this.follow) this.setPreset(this.preset);
+  }
+
+  setPreset(name) {
+    if (name === 'follow') {
+      this.follow = this.bodyByName('head') || this.bodies[this.bodies.length - 1] || null;
+      this.followBody(true);
+      return;
+    }
+    this.follow = null;
+    this.preset = name;
+    const { dir, up } = PRESETS[name];
+    const d = (this.radius || 0.2) * 4.2;
+    const c = this.centre || new THREE.Vector3();
+    this.camera.up.set(...up);
+    this.camera.position.set(c.x + dir[0] * d, c.y + dir[1] * d, c.z + dir[2] * d);
+    this.controls.target.copy(c);
+    this.controls.update();
+    this.dirty = true;
+  }
+
+  // Keeps the camera's offset from the followed body while the user may still orbit.
+  followBody(reset = false) {
+    if (!this.follow) return;
+    const target = this.follow.getWorldPosition(new THREE.Vector3());
+    const offset = reset ? new THREE.Vector3(0.15, 0.12, 0.3) : this.camera.position.clone().sub(this.controls.target);
+    this.controls.target.copy(target);
+    this.camera.position.copy(target).add(offset);
+    this.controls.update();
+  }
+
+  render(force = false) {
+    if (!this.dirty && !force) return false;
+    this.renderer.render(this.scene, this.camera);
+    this.dirty = false;
+    this.renders++;
+    return true;
+  }
+
+  // The current view as a PNG data URL (rendered in the same task so the buffer is intact).
+  png() {
+    this.render(true);
+    return this.canvas.toDataURL('image/png');
+  }
+
+  // Share of pixels that differ from the background, and a checksum of the image, read back
+  // right after rendering.
+  pixelStats() {
+    this.render(true);
+    const gl = this.renderer.getContext();
+    const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
+    const px = new Uint8Array(w * h * 4);
+    gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    const bg = [0x1d, 0x23, 0x30];
+    let lit = 0, sum = 0;
+    for (let i = 0; i < px.length; i += 4) {
+      if (Math.abs(px[i] - bg[0]) + Math.abs(px[i + 1] - bg[1]) + Math.abs(px[i + 2] - bg[2]) > 24) lit++;
+      sum = (sum * 31 + px[i] + 7 * px[i + 1] + 13 * px[i + 2]) >>> 0;
+    }
+    return { width: w, height: h, lit: lit / (w * h), checksum: sum };
+  }
+}
