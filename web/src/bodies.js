@@ -1,5 +1,7 @@
 // Three.js objects for the bodies a scene lists: analytic shapes from shape + size_m
-// (half-extents / semi-axes), or a triangle mesh from mesh_url when the scene gives one.
+// (half-extents / semi-axes) centred on the centre of mass, which is what the pose block
+// positions, or a triangle mesh from mesh_url in the body frame, whose origin sits at
+// pose - R com (protocol/SPEC.md, scene description).
 import * as THREE from 'three';
 import { STLLoader } from 'three/addons/loaders/STLLoader.js';
 import { OBJLoader } from 'three/addons/loaders/OBJLoader.js';
@@ -53,7 +55,8 @@ export function makeBody(desc, onError) {
     const mesh = new THREE.Mesh(geom, material);
     group.add(mesh);
   };
-  if (desc.mesh_url) meshGeometry(desc.mesh_url).then(add, onError);
+  const com = desc.com_m || [0, 0, 0];
+  if (desc.mesh_url) meshGeometry(desc.mesh_url).then((g) => add(g.translate(-com[0], -com[1], -com[2])), onError);
   else {
     const geom = shapeGeometry(desc.shape, desc.size_m || [0.05, 0.05, 0.05]);
     if (geom) add(geom);

@@ -14,6 +14,7 @@ import { resolveQuantities, positionName, stationWords, metricIndex } from './qu
 const PLOT_INTERVAL_MS = 200;
 const SLOW_FRAMES_HZ = 10;
 const LOW_FPS = 24;
+const MIN_RATE_HZ = 5;
 
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
@@ -22,7 +23,7 @@ const wsUrl = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.hos
 const state = {
   role: null, session: params.get('session') ? Number(params.get('session')) : null,
   scene: null, running: false, frames: 0, lastSeq: 0, simTime: 0,
-  frameTimes: [], frameHz: 0, fps: 0, errors: [], startRotation: null, lowDetail: false,
+  frameTimes: [], frameHz: 0, fps: 0, errors: [], startRotation: null, lowDetail: false, rateHz: 0,
 };
 const series = new Series();
 const view = new SceneView($('view'), $('legend'), (e) => notify(e));
@@ -52,6 +53,10 @@ function setStatus(text, cls) {
 const conn = new Connection(wsUrl, {
   open: () => { setStatus('connected', 'ok'); resync().catch(notify); },
   close: (info) => {
+    if (!conn.connects) {
+      setStatus(`no connection: the server is unreachable or refused the token in the address; retrying in ${(info.retryMs / 1000).toFixed(1)} s`, 'bad');
+      return;
+    }
     setStatus(`reconnecting in ${(info.retryMs / 1000).toFixed(1)} s (${info.reason || `code ${info.code}`})`, 'bad');
   },
   event: onEvent,
@@ -77,12 +82,10 @@ async function resync() {
   const chosen = sessions.find((s) => s.session === state.session) || sessions[0];
   state.session = chosen.session;
   state.running = chosen.running;
+  state.rateHz = 0;
   await conn.request('subscribe', { session: state.session });
   $('session').textContent = `session ${state.session}: ${chosen.scenario}`;
-  if (panel) {
-    panel.setRunning(state.running);
-    await refreshParams();
-  }
+  if (panel) panel.setRunning(state.running);
 }
 
 async function refreshParams() {
@@ -97,10 +100,10 @@ function setRole(role, ops) {
   const controls = role === 'instructor' || ops.includes('set_param');
   if (controls && !panel) {
     panel = new Panel($('panel'), {
-      load: (name) => command('load_scenario', { session: state.session, scenario: name }).then(() => refreshParams()),
+      load: (name) => command('load_scenario', { session: state.session, scenario: name }),
       run: (op) => command(op === 'start' && state.simTime > 0 ? 'resume' : op, { session: state.session }),
       setParam: (path, value) => command('set_param', { session: state.session, path, value })
-        .then((r) => panel.showValue(path, r.value), () => refreshParams()),
+        .then((r) => (r ? panel.showValue(path, r.value) : refreshParams().catch(notify))),
       push: (body, force, duration) => {
         const b = view.bodyByName(body);
         const point = b ? b.position.toArray() : [0, 0, 0];
@@ -111,16 +114,23 @@ function setRole(role, ops) {
   $('panel').hidden = !controls;
 }
 
-// Commands from the panel: errors are shown in words; the promise still rejects for callers.
+// Commands from the panel: the outcome is shown in words; resolves to the result, or to null
+// when the server refused.
 function command(op, args) {
-  const p = conn.request(op, args);
-  p.then(() => notify(`${op}: done`, 'info'), (e) => notify(e));
-  return p;
+  return conn.request(op, args).then((r) => { notify(`${op}: done`, 'info'); return r; },
+                                     (e) => { notify(e); return null; });
 }
 
 function onEvent(msg) {
   if (msg.session && state.session && msg.session !== state.session) return;
   if (msg.event === 'scene') { setScene(msg.data); return; }
+  if (msg.event === 'session_closed') {
+    notify(`session ${state.session} was closed`);
+    state.session = null;
+    resync().catch(notify);
+    return;
+  }
+  if (msg.event === 'warning') { notify(`engine warning: ${msg.data.message || 'a step was rolled back'}`); return; }
   if (msg.event === 'state') {
     state.running = !!msg.data.running;
     if (panel) panel.setRunning(state.running);
@@ -132,7 +142,10 @@ function onEvent(msg) {
 }
 
 function setScene(desc) {
+  const same = state.scene && JSON.stringify(state.scene) === JSON.stringify(desc);
   state.scene = desc;
+  refreshRunState();
+  if (same) return;
   metricNames = desc.metrics || [];
   quantities = resolveQuantities(metricNames);
   series.reset(metricNames);
@@ -141,6 +154,14 @@ function setScene(desc) {
   plots.setQuantities(quantities);
   view.setScene(desc);
   if (panel) panel.setBodies((desc.bodies || []).filter((b) => !b.fixed).map((b) => b.name));
+}
+
+// A new model starts paused and with its own parameters; the scene event says neither.
+function refreshRunState() {
+  conn.request('get_state', { session: state.session }).then((st) => {
+    state.running = st.running;
+    if (panel) { panel.setRunning(st.running); refreshParams().catch(notify); }
+  }, notify);
 }
 
 function onFrame(frame) {
@@ -179,8 +200,12 @@ function describePosition() {
 
 // Rendering follows the display; plots and the status line refresh a few times a second.
 let lastPlot = 0, fpsCount = 0, fpsT = performance.now(), lowSince = 0;
-function tick(now) {
+function applyLatest() {
   if (latestFrame) { view.applyFrame(latestFrame); latestFrame = null; }
+}
+
+function tick(now) {
+  applyLatest();
   if (view.render()) fpsCount++;
   if (now - fpsT >= 1000) {
     state.fps = (fpsCount * 1000) / (now - fpsT);
@@ -206,9 +231,16 @@ function adaptQuality(now) {
   if (busy) {
     if (!lowSince) lowSince = now;
     if (now - lowSince > 2000 && view.pixelRatio > 0.5) { view.setPixelRatio(view.pixelRatio / 2); lowSince = 0; }
+    // Still behind at the lowest resolution: ask the server for no more frames than we draw.
+    else if (now - lowSince > 2000 && !state.rateHz) {
+      state.rateHz = Math.max(MIN_RATE_HZ, Math.floor(state.fps));
+      conn.request('subscribe', { session: state.session, rate_hz: state.rateHz }).catch(notify);
+      lowSince = 0;
+    }
   } else lowSince = 0;
   state.lowDetail = view.pixelRatio < Math.min(2, window.devicePixelRatio || 1);
-  $('quality').textContent = slow ? `slow link: ${state.frameHz.toFixed(1)} frames/s` : state.lowDetail ? 'reduced resolution' : '';
+  $('quality').textContent = [slow ? `slow link: ${state.frameHz.toFixed(1)} frames/s` : '',
+    state.lowDetail ? 'reduced resolution' : '', state.rateHz ? `frames limited to ${state.rateHz}/s` : ''].filter(Boolean).join(', ');
 }
 
 function download(name, href) {
@@ -222,7 +254,7 @@ $('csv').onclick = () => {
   download(`partus-session${state.session}-series.csv`, url);
   setTimeout(() => URL.revokeObjectURL(url), 1000);
 };
-$('png').onclick = () => download(`partus-session${state.session}-t${state.simTime.toFixed(2)}.png`, view.png());
+$('png').onclick = () => { applyLatest(); download(`partus-session${state.session}-t${state.simTime.toFixed(2)}.png`, view.png()); };
 for (const b of document.querySelectorAll('[data-preset]')) b.onclick = () => view.setPreset(b.dataset.preset);
 for (const c of document.querySelectorAll('[data-show]')) c.onchange = () => view.setShown(c.dataset.show, c.checked);
 
@@ -236,7 +268,7 @@ window.partus = {
              bodies: view.bodies.map((b) => b.name), metrics: metricNames, errors: state.errors.slice(),
              movements: timeline.lit(), renders: view.renders, pixelRatio: view.pixelRatio };
   },
-  pixelStats: () => view.pixelStats(),
+  pixelStats: () => { applyLatest(); return view.pixelStats(); },
   csv: () => series.csv(),
   request: (op, args) => conn.request(op, args),
   dropConnection: () => conn.drop(),

@@ -43,7 +43,7 @@ export class Plots {
 
   resize() {
     for (const { plot, cell } of this.plots.values()) {
-      const w = Math.max(150, cell.clientWidth), h = Math.max(110, cell.clientHeight - 8);
+      const w = Math.max(150, cell.clientWidth), h = Math.max(110, cell.clientHeight - 30);
       plot.setSize({ width: w, height: h });
     }
   }

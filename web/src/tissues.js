@@ -17,8 +17,12 @@ export class Tissue {
   async load(url) {
     const res = await fetch(url);
     if (!res.ok) throw new Error(`tissue mesh ${url}: HTTP ${res.status}`);
-    const m = await res.json();
-    if (!Array.isArray(m.nodes) || !Array.isArray(m.triangles) || m.nodes.length % 3) throw new Error(`tissue mesh ${url}: nodes and triangles expected`);
+    this.setMesh(await res.json(), url);
+  }
+
+  // m: {nodes: nnode x 3 (m), triangles: indices into nodes}.
+  setMesh(m, where) {
+    if (!Array.isArray(m.nodes) || !Array.isArray(m.triangles) || m.nodes.length % 3) throw new Error(`tissue mesh ${where}: nodes and triangles expected`);
     this.rest = Float32Array.from(m.nodes);
     const geom = new THREE.BufferGeometry();
     geom.setAttribute('position', new THREE.BufferAttribute(Float32Array.from(this.rest), 3));

@@ -1,0 +1,72 @@
+#!/usr/bin/env node
+// The viewer's pure modules in node against the definitions they implement: the rotation
+// convention of DESIGN.md (0 = LOT, 90 = OA, 180 = ROT, -90 = OP), the colour scale's ends,
+// metric lookup by name, the series' reset and CSV, and matching events to cardinal movements.
+import { positionName, stationWords, resolveQuantities } from '../../web/src/quantities.js';
+import { colourAt } from '../../web/src/colormap.js';
+import { Series } from '../../web/src/series.js';
+import { movementOf } from '../../web/src/cardinal.js';
+import { Tissue } from '../../web/src/tissues.js';
+
+let failed = 0;
+function test(name, fn) {
+  try { fn(); console.log(`PASS web_modules/${name}`); } catch (e) { failed++; console.log(`FAIL web_modules/${name}: ${e.message}`); }
+}
+function eq(a, b, what) { if (JSON.stringify(a) !== JSON.stringify(b)) throw new Error(`${what}: got ${JSON.stringify(a)}, expected ${JSON.stringify(b)}`); }
+
+test('position_names_follow_the_rotation_convention', () => {
+  eq([0, 45, 90, 135, 180, -135, -90, -45].map(positionName), ['LOT', 'LOA', 'OA', 'ROA', 'ROT', 'ROP', 'OP', 'LOP'], 'octants');
+  eq([360, 405, -270, 20, 23].map(positionName), ['LOT', 'LOA', 'OA', 'LOT', 'LOA'], 'wrapping and rounding');
+  eq([2.2, 0, -1.6].map(stationWords), ['station +2', 'station 0', 'station -2'], 'stations');
+});
+
+test('colour_scale_runs_blue_to_red_and_clamps', () => {
+  eq(colourAt(0, [0, 0, 0]), [0, 0, 1], 'zero');
+  eq(colourAt(0.5, [0, 0, 0]), [0, 1, 0], 'middle');
+  eq(colourAt(1, [0, 0, 0]), [1, 0, 0], 'top');
+  eq(colourAt(7, [0, 0, 0]), [1, 0, 0], 'above the top');
+  eq(colourAt(NaN, [0, 0, 0]), [0, 0, 1], 'not a number');
+});
+
+test('quantities_found_by_metric_name', () => {
+  const q = resolveQuantities(['neck_flexion_rad', 'neck_axial_rad', 'neck_lateral_rad', 'sim_time_s']);
+  eq([q.flexion.index, q.lateral.index, q.rotation.index, q.descent.index, q.force.index], [0, 2, 1, -1, -1], 'indices');
+  if (Math.abs(q.flexion.scale * Math.PI - 180) > 1e-12) throw new Error('flexion not converted to degrees');
+  // The head's rotation in the pelvis, when the scene has it, wins over the neck's axial angle.
+  const p = resolveQuantities(['neck_axial_rad', 'head_rotation_rad', 'head_descent_m', 'expulsion_force_n']);
+  eq([p.rotation.name, p.descent.index, p.descent.scale, p.force.index], ['head_rotation_rad', 2, 1000, 3], 'labour metrics');
+});
+
+test('series_resets_when_time_goes_back_and_exports_csv', () => {
+  const s = new Series();
+  s.reset(['a_m', 'b_rad']);
+  s.push(0.1, [1, 2]);
+  s.push(0.2, [3, NaN]);
+  s.push(0.2, [9, 9]);
+  eq(s.csv(), 'time_s,a_m,b_rad\n0.1,1,2\n0.2,3,\n', 'csv');
+  s.push(0.05, [5, 6]);
+  eq([s.length, s.t, s.values], [1, [0.05], [[5], [6]]], 'after a reset of the session');
+});
+
+test('events_matched_to_cardinal_movements', () => {
+  eq(movementOf({ event: 'internal_rotation', data: {} }), 'internal_rotation', 'by event name');
+  eq(movementOf({ event: 'movement', data: { name: 'External rotation' } }), 'external_rotation', 'by data.name');
+  eq(movementOf({ event: 'state', data: { change: 'start' } }), null, 'other events');
+});
+
+test('tissue_moves_by_its_displacements_and_colours_by_magnitude', () => {
+  const t = new Tissue({ id: 3 });
+  t.setMesh({ nodes: [0, 0, 0, 0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.01], triangles: [0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3] }, 'tetrahedron');
+  // node 1 moves by (1.2, 0, 1.6) mm: |u| = 2 mm, half the 4 mm colour scale
+  const max = t.update(Float32Array.from([0, 0, 0, 0.0012, 0, 0.0016, 0, 0, 0, 0, 0, 0]), 0.004);
+  if (Math.abs(max - 0.002) > 1e-9) throw new Error(`max |u| ${max}`);
+  const pos = Array.from(t.mesh.geometry.attributes.position.array.slice(3, 6), (v) => Number(v.toFixed(6)));
+  eq(pos, [0.0112, 0, 0.0016], 'moved node');
+  const col = Array.from(t.mesh.geometry.attributes.color.array, (v) => Number(v.toFixed(3)));
+  eq(col, [0, 0, 1, 0, 1, 0, 0, 0, 1, 0, 0, 1], 'colours');
+  // A displacement block of another size (a different mesh) leaves the tissue as it was.
+  eq(t.update(new Float32Array(6), 0.004), max, 'mismatched block');
+  eq(Number(t.mesh.geometry.attributes.position.array[3].toFixed(6)), 0.0112, 'position after a mismatched block');
+});
+
+process.exit(failed ? 1 : 0);
