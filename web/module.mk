@@ -7,4 +7,8 @@ $(WEB_DIST): $(WEB_SRC) web/package-lock.json
 	@test -x web/node_modules/.bin/esbuild || { echo "web: web/node_modules is missing; run deploy/install-deps.sh (npm ci in web/)" >&2; exit 1; }
 	node web/build.mjs web/dist
 
+# `make web` (used by make run) builds the viewer alone.
+.PHONY: web
+web: $(WEB_DIST)
+
 BINARIES += $(WEB_DIST)

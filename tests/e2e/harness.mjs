@@ -22,7 +22,7 @@ export class Daemon {
     writeFileSync(this.config, JSON.stringify({
       port: 0, bind: '127.0.0.1', web_root: join(ROOT, 'web', 'dist'),
       scenario_dir: join(ROOT, 'assets', 'scenarios'), state_dir: '', record_dir: join(this.dir, 'rec'),
-      checkpoint_s: 0, anonymous_role: null, frame_rate_hz: 30,
+      checkpoint_s: 0, anonymous_role: 'viewer', frame_rate_hz: 30,
       tokens: [{ token: TOKENS.instructor, role: 'instructor' }, { token: TOKENS.viewer, role: 'viewer' }],
     }));
     this.scenario = scenario;
@@ -51,7 +51,8 @@ export class Daemon {
 
   log() { try { return readFileSync(join(this.dir, 'partusd.log'), 'utf8').slice(-2000); } catch { return ''; } }
 
-  url(role) { return `http://127.0.0.1:${this.port}/?token=${TOKENS[role]}`; }
+  // The page's address for a role; 'anonymous' is the plain address students get.
+  url(role) { return `http://127.0.0.1:${this.port}/${role === 'anonymous' ? '' : `?token=${TOKENS[role]}`}`; }
 
   async stop(signal = 'SIGTERM') {
     if (!this.proc || this.proc.exitCode !== null) return;
@@ -72,14 +73,15 @@ export async function openViewer(browser, daemon, role, size = { width: 1280, he
   const page = await browser.newPage({ viewport: size, acceptDownloads: true });
   page.on('pageerror', (e) => console.log(`# page error (${role}): ${e.message}`));
   await page.goto(daemon.url(role));
-  await waitFor(page, (s) => s.frames > 2 && s.bodies.length > 0, `${role} page never received frames`);
+  await waitFor(page, (s) => s.frames > 2 && s.bodies.length > 0, `${role} page never received frames`, 45000);
   return page;
 }
 
 export async function status(page) { return page.evaluate(() => window.partus.status); }
 
 // Polls the page's status until pred(status) holds.
-export async function waitFor(page, pred, what, timeoutMs = 15000) {
+// Deadlines are generous: SwiftShader on a loaded machine is slow, and nothing here is timed.
+export async function waitFor(page, pred, what, timeoutMs = 30000) {
   const t0 = Date.now();
   let s = null;
   while (Date.now() - t0 < timeoutMs) {
@@ -101,7 +103,7 @@ export async function runCases(suite, cases) {
     const name = `${suite}/${fn.name}`;
     const t0 = Date.now();
     try {
-      await Promise.race([fn(), new Promise((_, rej) => setTimeout(() => rej(new Error('timed out after 120 s')), 120000))]);
+      await Promise.race([fn(), new Promise((_, rej) => setTimeout(() => rej(new Error('timed out after 180 s')), 180000))]);
       console.log(`PASS ${name}`);
       console.log(`# ${name}: ${((Date.now() - t0) / 1000).toFixed(1)} s`);
     } catch (e) {

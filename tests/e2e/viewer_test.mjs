@@ -75,7 +75,7 @@ async function parameter_round_trip() {
   // A refused command is shown in words and changes nothing: start while running.
   await page.locator('.instructor-panel button', { hasText: 'start' }).click();
   const notice = page.locator('#notices li.error').first();
-  await notice.waitFor({ timeout: 5000 });
+  await notice.waitFor({ timeout: 20000 });
   const text = await notice.textContent();
   check(/already running/.test(text), `error shown as "${text}"`);
   check((await status(page)).running, 'session stopped after a refused start');
@@ -85,7 +85,12 @@ async function parameter_round_trip() {
 }
 
 async function viewer_has_no_controls_and_is_refused() {
-  const page = await openViewer(browser, daemon, 'viewer');
+  for (const who of ['viewer', 'anonymous']) await readOnly(who);
+}
+
+// A viewer token and the plain address (the server's anonymous role is viewer) are read-only.
+async function readOnly(who) {
+  const page = await openViewer(browser, daemon, who);
   const s = await status(page);
   check(s.role === 'viewer', `role ${s.role}`);
   check(await page.locator('#panel').isHidden(), 'control panel visible to a viewer');
@@ -100,14 +105,14 @@ async function viewer_has_no_controls_and_is_refused() {
   check(refusals.every((r) => r.endsWith(': forbidden')), `viewer commands: ${refusals.join(', ')}`);
   const t = (await status(page)).simTime;
   await waitFor(page, (x) => x.running && x.simTime > t + 0.5, 'session no longer running after the refused commands');
-  await screenshot(page, 'viewer');
+  await screenshot(page, who);
   await page.close();
 }
 
 async function unknown_token_is_refused_in_words() {
   const page = await browser.newPage();
   await page.goto(`http://127.0.0.1:${daemon.port}/?token=not-a-known-token`);
-  await page.locator('#conn', { hasText: 'refused the token' }).waitFor({ timeout: 10000 });
+  await page.locator('#conn', { hasText: 'refused the token' }).waitFor({ timeout: 20000 });
   const s = await status(page);
   check(!s.connected && s.frames === 0 && s.role === null, `unknown token got ${JSON.stringify({ role: s.role, frames: s.frames })}`);
   check(await page.locator('#panel').isHidden(), 'panel shown without a role');
@@ -138,7 +143,7 @@ async function scenario_load_from_panel() {
   check(options.includes('neck-bench.json'), `scenario list ${options}`);
   await select.selectOption('neck-bench.json');
   await page.locator('.instructor-panel button', { hasText: 'load scenario' }).click();
-  await page.locator('#notices li.info', { hasText: 'load_scenario: done' }).waitFor({ timeout: 10000 });
+  await page.locator('#notices li.info', { hasText: 'load_scenario: done' }).waitFor({ timeout: 20000 });
   const loaded = await waitFor(page, (s) => !s.running && s.simTime < before.simTime, 'scene not reloaded');
   check(loaded.samples <= 2, `plots kept ${loaded.samples} samples of the previous model`);
   await page.locator('.instructor-panel button', { hasText: 'start' }).click();
@@ -195,7 +200,7 @@ async function push_on_the_head() {
   const page = await openViewer(browser, daemon, 'instructor');
   await page.locator('.instructor-panel button', { hasText: /^push$/ }).click();
   const done = page.locator('#notices li.info', { hasText: 'apply_force: done' });
-  await done.waitFor({ timeout: 5000 });
+  await done.waitFor({ timeout: 20000 });
   await page.close();
 }
 

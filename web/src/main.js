@@ -18,7 +18,9 @@ const MIN_RATE_HZ = 5;
 
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
-const wsUrl = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/?token=${encodeURIComponent(params.get('token') || '')}`;
+// Without a token the server gives its anonymous role (students' plain URL).
+const token = params.get('token');
+const wsUrl = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/${token ? `?token=${encodeURIComponent(token)}` : ''}`;
 
 const state = {
   role: null, session: params.get('session') ? Number(params.get('session')) : null,
