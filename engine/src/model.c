@@ -4,6 +4,7 @@
 #include "bushing_fields.h"
 #include "state_fields.h"
 #include "partus/param.h"
+#include "contact_model.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -43,6 +44,7 @@ static int alloc_arrays(pt_model *m, int nbody, int nbushing, int nload)
     m->bushing_child_quat = zalloc((size_t)nbushing * 4, sizeof(double), &fail);
     m->bushing_rest_length = zalloc((size_t)nbushing, sizeof(double), &fail);
     m->bushing_distance = zalloc((size_t)nbushing, sizeof(int), &fail);
+    m->bushing_release = zalloc((size_t)nbushing, sizeof(int), &fail);
     m->bushing_param_adr = zalloc((size_t)nbushing, sizeof(int), &fail);
     m->load = zalloc((size_t)nload, sizeof *m->load, &fail);
     return fail ? -1 : 0;
@@ -131,21 +133,48 @@ static void compile_neck(pt_model *m, const pt_spec *s, int *nbody, double *bush
     }
 }
 
+static void compile_labour(pt_model *m, const pt_spec *s)
+{
+    m->has_labour = s->has_labour;
+    m->head_body = m->trunk_body = -1;
+    if (!s->has_labour) return;
+    const spec_labour *l = &s->labour;
+    m->head_body = pt_body_index(m, l->head);
+    m->trunk_body = pt_body_index(m, l->trunk);
+    m->spines_y = l->spines_y;
+    m->outlet_y = l->outlet_y;
+    m->fetal_position = l->position;
+    pt_quat tilt = ptu_q_axis_angle(ptu_v3(1, 0, 0), -l->tilt);
+    ptu_v3_store(m->expulsion_axis, ptu_q_rotate(tilt, ptu_v3_load(l->axis)));
+    for (int j = 0; j < 3; j++) m->expulsion_point[j] = l->point[j] - m->body_com[3 * m->trunk_body + j];
+}
+
 pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
 {
     if (err && errsz) err[0] = 0;
     pt_model *m = calloc(1, sizeof *m);
     int nbody = s->nbody + (s->has_neck && s->neck.model == PT_NECK_NM04);
-    int nbushing = s->has_neck ? (s->neck.model == PT_NECK_NM04 ? 2 : 1) : 0;
-    double bushing_p[2 * PT_BUSHING_NPARAM];
+    int nbushing = (s->has_neck ? (s->neck.model == PT_NECK_NM04 ? 2 : 1) : 0) + s->nbushing;
+    double bushing_p[(2 + PT_SPEC_MAX_BUSHING) * PT_BUSHING_NPARAM];
     if (!m || alloc_arrays(m, nbody, nbushing, s->nload) < 0) goto oom;
     snprintf(m->name, sizeof m->name, "%s", s->name);
     m->dt = s->dt;
     memcpy(m->gravity, s->gravity, sizeof m->gravity);
     m->nbody = s->nbody;
-    for (int i = 0; i < s->nbody; i++) copy_body(m, i, &s->body[i]);
+    spec_body placed[PT_SPEC_MAX_BODY];
+    spec_place_fetus(s, placed);
+    for (int i = 0; i < s->nbody; i++) copy_body(m, i, &placed[i]);
     m->neck_bushing = m->neck_bushing_lower = -1;
     if (s->has_neck) compile_neck(m, s, &m->nbody, bushing_p);
+    for (int k = 0; k < m->nbushing; k++) m->bushing_release[k] = -1;
+    for (int i = 0; i < s->nbushing; i++) {
+        const spec_bushing *b = &s->bushing[i];
+        int k = m->nbushing++;
+        set_bushing(m, k, b->name, pt_body_index(m, b->parent), b->parent_anchor, pt_body_index(m, b->child),
+                    b->child_anchor, b->length, b->distance);
+        m->bushing_release[k] = b->release_event;
+        memcpy(bushing_p + k * PT_BUSHING_NPARAM, b->p, sizeof b->p);
+    }
 
     m->nfree = 0;
     for (int i = 0; i < m->nbody; i++) m->body_free_index[i] = m->body_fixed[i] ? -1 : m->nfree++;
@@ -161,7 +190,12 @@ pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
         l->end = s->load[i].end;
     }
 
-    if (model_build_params(m, bushing_p) < 0) goto oom;
+    compile_labour(m, s);
+    if (contact_compile(m, &s->contact, &m->contact, err, errsz) < 0) {
+        pt_model_free(m);
+        return NULL;
+    }
+    if (model_build_params(m, bushing_p, s->has_labour ? s->labour.p : NULL) < 0) goto oom;
     model_build_layout(m);
     return m;
 
@@ -179,9 +213,10 @@ void pt_model_free(pt_model *m)
                       m->body_angvel0, m->body_shape, m->body_size, m->body_free_index,
                       m->body_param_adr, m->bushing_name, m->bushing_parent, m->bushing_child,
                       m->bushing_parent_pos, m->bushing_parent_quat, m->bushing_child_pos,
-                      m->bushing_child_quat, m->bushing_rest_length, m->bushing_distance,
+                      m->bushing_child_quat, m->bushing_rest_length, m->bushing_distance, m->bushing_release,
                       m->bushing_param_adr, m->load, m->param_info, m->param_default};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) free(arrays[i]);
+    contact_model_free(m->contact);
     free(m);
 }
 

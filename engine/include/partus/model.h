@@ -104,6 +104,7 @@ typedef struct pt_model {
     double *bushing_child_pos;   /* nbushing x 3, anchor in the child body frame, m */
     double *bushing_child_quat;  /* nbushing x 4 */
     double *bushing_rest_length; /* nbushing, m, child anchor along the parent anchor's +y */
+    int *bushing_release;   /* nbushing, enum ptt_event after which it exerts nothing, -1 = never */
     int *bushing_distance;  /* nbushing, 1 = translation is one spring on the anchor distance
                                (NM01, NM02), 0 = three springs on the anchor offset (bushing) */
 
@@ -114,12 +115,25 @@ typedef struct pt_model {
     int nload;
     pt_load *load;          /* nload */
 
+    /* labour scene: has_labour = 0 and bodies -1 when the scenario has no labour section */
+    int has_labour;
+    int head_body, trunk_body;
+    double spines_y;        /* m, pelvis frame y of the interspinous plane */
+    double outlet_y;        /* m, y of the outlet plane */
+    double expulsion_axis[3];  /* unit, pelvis frame: the push along the birth canal */
+    double expulsion_point[3]; /* where it acts on the trunk, from its centre of mass, trunk frame */
+    int fetal_position;     /* enum ptt_fetal_position */
+    int labour_param_adr;   /* first of PT_LABOUR_NPARAM slots in param */
+
     int nparam;             /* runtime parameters (descriptors) */
     pt_param_info *param_info; /* nparam */
     int nslot;              /* SI values behind them: pt_data.param[nslot] */
     double *param_default;  /* nslot */
     int *bushing_param_adr; /* nbushing, first index of the bushing's block in param */
     int *body_param_adr;    /* nbody, first of the body's two damping parameters in param */
+
+    struct pt_contact_model *contact; /* collision meshes and body pairs (engine/src/contact_model.h),
+                               NULL when the scenario has no contact section */
 
     size_t arena_size;      /* bytes of scratch that pt_step may use */
     unsigned long long layout_hash; /* identifies the state layout for snapshots */
