@@ -72,7 +72,7 @@ export async function launch() {
 export async function openViewer(browser, daemon, role, size = { width: 1280, height: 800 }) {
   const page = await browser.newPage({ viewport: size, acceptDownloads: true });
   page.on('pageerror', (e) => console.log(`# page error (${role}): ${e.message}`));
-  await page.goto(daemon.url(role));
+  await page.goto(daemon.url(role), { waitUntil: 'domcontentloaded', timeout: 60000 });
   await waitFor(page, (s) => s.frames > 2 && s.bodies.length > 0, `${role} page never received frames`, 45000);
   return page;
 }

@@ -29,12 +29,13 @@ test('colour_scale_runs_blue_to_red_and_clamps', () => {
 });
 
 test('quantities_found_by_metric_name', () => {
-  const q = resolveQuantities(['neck_flexion_rad', 'neck_axial_rad', 'neck_lateral_rad', 'sim_time_s']);
-  eq([q.flexion.index, q.lateral.index, q.rotation.index, q.descent.index, q.force.index], [0, 2, 1, -1, -1], 'indices');
+  const neck = ['neck_flexion_rad', 'neck_axial_rad', 'neck_lateral_rad', 'sim_time_s', 'leading_y_m', 'rotation_deg', 'expulsion_n'];
+  const q = resolveQuantities(neck, false);
+  eq([q.flexion.index, q.lateral.index, q.rotation.index, q.descent.index, q.force.index], [0, 2, 1, -1, -1], 'indices without labour');
   if (Math.abs(q.flexion.scale * Math.PI - 180) > 1e-12) throw new Error('flexion not converted to degrees');
-  // The head's rotation in the pelvis, when the scene has it, wins over the neck's axial angle.
-  const p = resolveQuantities(['neck_axial_rad', 'head_rotation_rad', 'head_descent_m', 'expulsion_force_n']);
-  eq([p.rotation.name, p.descent.index, p.descent.scale, p.force.index], ['head_rotation_rad', 2, 1000, 3], 'labour metrics');
+  // With labour, the head's rotation in the pelvis wins over the neck's axial angle.
+  const p = resolveQuantities(neck, true);
+  eq([p.rotation.name, p.rotation.scale, p.descent.index, p.descent.scale, p.force.index], ['rotation_deg', 1, 4, 1000, 6], 'labour metrics');
 });
 
 test('series_resets_when_time_goes_back_and_exports_csv', () => {
@@ -51,6 +52,7 @@ test('series_resets_when_time_goes_back_and_exports_csv', () => {
 test('events_matched_to_cardinal_movements', () => {
   eq(movementOf({ event: 'internal_rotation', data: {} }), 'internal_rotation', 'by event name');
   eq(movementOf({ event: 'movement', data: { name: 'External rotation' } }), 'external_rotation', 'by data.name');
+  eq(movementOf({ event: 'cardinal', data: { movement: 'head born', time_s: 3 } }), 'head_born', 'engine name with a space');
   eq(movementOf({ event: 'state', data: { change: 'start' } }), null, 'other events');
 });
 

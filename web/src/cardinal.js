@@ -1,11 +1,12 @@
-// The cardinal movements of labour in the order they happen, and matching the engine's events
-// to them. An event counts when its name, or data.name / data.movement, is one of these.
+// The cardinal movements of labour in the order they happen (the engine's events, labour.h,
+// where "internal rotation" arrives with a space), and matching pushed events to them. An event counts when its name, or data.name / data.movement, is one of these.
 export const MOVEMENTS = [
   ['engagement', 'Engagement'],
   ['descent', 'Descent'],
   ['flexion', 'Flexion'],
   ['internal_rotation', 'Internal rotation'],
   ['extension', 'Extension'],
+  ['head_born', 'Head born'],
   ['restitution', 'Restitution'],
   ['external_rotation', 'External rotation'],
   ['expulsion', 'Expulsion'],

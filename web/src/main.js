@@ -9,7 +9,7 @@ import { Series } from './series.js';
 import { Timeline } from './timeline.js';
 import { Panel } from './panel.js';
 import { movementOf } from './cardinal.js';
-import { resolveQuantities, positionName, stationWords, metricIndex } from './quantities.js';
+import { resolveQuantities, positionName, stationWords, metricIndex, LABOUR_SIGNS } from './quantities.js';
 
 const PLOT_INTERVAL_MS = 200;
 const SLOW_FRAMES_HZ = 10;
@@ -25,7 +25,7 @@ const wsUrl = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.hos
 const state = {
   role: null, session: params.get('session') ? Number(params.get('session')) : null,
   scene: null, running: false, frames: 0, lastSeq: 0, simTime: 0,
-  frameTimes: [], frameHz: 0, fps: 0, errors: [], startRotation: null, lowDetail: false, rateHz: 0,
+  frameTimes: [], frameHz: 0, fps: 0, errors: [], startRotation: null, lowDetail: false, rateHz: 0, labour: false,
 };
 const series = new Series();
 const view = new SceneView($('view'), $('legend'), (e) => notify(e));
@@ -33,7 +33,8 @@ const plots = new Plots($('plots'));
 const timeline = new Timeline($('timeline'));
 let panel = null;
 let metricNames = [];
-let quantities = resolveQuantities([]);
+let quantities = resolveQuantities([], false);
+let labourSigns = [];
 plots.setQuantities(quantities);
 
 function notify(err, kind = 'error') {
@@ -140,7 +141,7 @@ function onEvent(msg) {
     return;
   }
   const movement = movementOf(msg);
-  if (movement) timeline.light(movement, msg.t ?? state.simTime, msg.data?.why || msg.data?.message);
+  if (movement) timeline.light(movement, msg.data?.time_s ?? msg.t ?? state.simTime, msg.data?.arrest);
 }
 
 function setScene(desc) {
@@ -149,7 +150,9 @@ function setScene(desc) {
   refreshRunState();
   if (same) return;
   metricNames = desc.metrics || [];
-  quantities = resolveQuantities(metricNames);
+  state.labour = false;
+  labourSigns = LABOUR_SIGNS.map((n) => metricNames.indexOf(n)).filter((i) => i >= 0);
+  quantities = resolveQuantities(metricNames, false);
   series.reset(metricNames);
   timeline.reset();
   state.startRotation = null;
@@ -162,6 +165,8 @@ function setScene(desc) {
 function refreshRunState() {
   conn.request('get_state', { session: state.session }).then((st) => {
     state.running = st.running;
+    timeline.reset();
+    for (const e of st.events || []) { const k = movementOf({ event: 'cardinal', data: e }); if (k) timeline.light(k, e.time_s, e.arrest); }
     if (panel) { panel.setRunning(st.running); refreshParams().catch(notify); }
   }, notify);
 }
@@ -173,7 +178,15 @@ function onFrame(frame) {
   state.simTime = frame.header.simTime;
   state.frameTimes.push(now);
   while (state.frameTimes.length > 1 && now - state.frameTimes[0] > 2000) state.frameTimes.shift();
-  if (frame.metrics) series.push(frame.header.simTime, frame.metrics);
+  if (frame.metrics) {
+    series.push(frame.header.simTime, frame.metrics);
+    // The labour metrics are all 0 without a labour section: plot them once they say something.
+    if (!state.labour && labourSigns.some((i) => frame.metrics[i] !== 0)) {
+      state.labour = true;
+      quantities = resolveQuantities(metricNames, true);
+      plots.setQuantities(quantities);
+    }
+  }
   latestMetrics = frame.metrics;
   // Poses and tissues of the newest frame only are drawn, at the next display refresh.
   latestFrame = frame;
@@ -185,14 +198,14 @@ function describePosition() {
   if (!m) return '';
   const q = quantities.rotation;
   const parts = [];
-  if (q.index >= 0 && q.name !== 'neck_axial_rad') {
+  if (q.index >= 0 && q.labour) {
     const deg = m[q.index] * q.scale;
     if (state.startRotation === null) state.startRotation = deg;
     const from = positionName(state.startRotation), to = positionName(deg);
     parts.push(from === to ? to : `${from} -> ${to}`);
   }
-  const st = metricIndex(metricNames, ['head_station_cm', 'station_cm']);
-  if (st >= 0) parts.push(stationWords(m[st]));
+  const st = metricIndex(metricNames, ['station_cm']);
+  if (st >= 0 && state.labour) parts.push(stationWords(m[st]));
   if (!parts.length) {
     const angles = ['flexion', 'rotation', 'lateral'].map((k) => quantities[k]).filter((x) => x.index >= 0);
     return angles.map((x) => `${x.title.toLowerCase()} ${(m[x.index] * x.scale).toFixed(1)} ${x.unit}`).join(', ');

@@ -1,27 +1,30 @@
-// What the plots show, found in whatever metrics the scene lists. Each quantity takes the first
-// metric name it knows; names carry their SI unit as a suffix (_m, _rad, _n), converted here to
-// the units of the thesis's figures (mm, degrees, N).
+// What the plots show, found in whatever metrics the scene lists (protocol/SPEC.md, section 5).
+// Each quantity takes the first metric name it knows; names carry their unit as a suffix (_m,
+// _rad, _deg, _n), converted here to the units of the thesis's figures (mm, degrees, N).
 const DEG = 180 / Math.PI;
 
+// labour: the engine reports these only for a scene with a labour section (0 otherwise).
 export const QUANTITIES = [
-  { key: 'descent', title: 'Descent', unit: 'mm', names: ['head_descent_m', 'descent_m'], scale: 1000 },
-  { key: 'rotation', title: 'Rotation (0 = LOT, 90 = OA)', unit: 'deg', names: ['head_rotation_rad', 'rotation_rad'], scale: DEG },
+  { key: 'descent', title: 'Descent: leading point y', unit: 'mm', names: ['leading_y_m'], scale: 1000, labour: true },
+  { key: 'rotation', title: 'Rotation (0 = LOT, 90 = OA)', unit: 'deg', names: ['rotation_deg'], scale: 1, labour: true },
   { key: 'rotation', title: 'Axial rotation of the neck', unit: 'deg', names: ['neck_axial_rad'], scale: DEG },
-  { key: 'flexion', title: 'Flexion (+) / extension (-)', unit: 'deg', names: ['head_flexion_rad', 'neck_flexion_rad'], scale: DEG },
-  { key: 'lateral', title: 'Lateral bending', unit: 'deg', names: ['head_lateral_rad', 'neck_lateral_rad'], scale: DEG },
-  { key: 'force', title: 'Expulsion force', unit: 'N', names: ['expulsion_force_n'], scale: 1 },
+  { key: 'flexion', title: 'Flexion (+) / extension (-)', unit: 'deg', names: ['neck_flexion_rad'], scale: DEG },
+  { key: 'lateral', title: 'Lateral bending', unit: 'deg', names: ['neck_lateral_rad'], scale: DEG },
+  { key: 'force', title: 'Expulsion force', unit: 'N', names: ['expulsion_n'], scale: 1, labour: true },
 ];
 
 export const PLOT_KEYS = ['descent', 'rotation', 'flexion', 'lateral', 'force'];
+// Metrics that are non-zero in a scene with a labour section.
+export const LABOUR_SIGNS = ['leading_y_m', 'station_cm'];
 
-// For each plot key: {title, unit, index (into the metrics block) or -1, scale}.
-export function resolveQuantities(metricNames) {
+// For each plot key: {title, unit, index (into the metrics block) or -1, scale, name}.
+export function resolveQuantities(metricNames, labour) {
   const out = {};
   for (const key of PLOT_KEYS) {
     out[key] = { key, title: QUANTITIES.find((q) => q.key === key).title, unit: '', index: -1, scale: 1 };
-    for (const q of QUANTITIES.filter((c) => c.key === key)) {
+    for (const q of QUANTITIES.filter((c) => c.key === key && (labour || !c.labour))) {
       const name = q.names.find((n) => metricNames.includes(n));
-      if (name) { out[key] = { key, title: q.title, unit: q.unit, index: metricNames.indexOf(name), scale: q.scale, name }; break; }
+      if (name) { out[key] = { key, title: q.title, unit: q.unit, index: metricNames.indexOf(name), scale: q.scale, name, labour: !!q.labour }; break; }
     }
   }
   return out;
