@@ -58,6 +58,7 @@ typedef struct pd_session {
     char error[2048];
     int running;
     double time_scale;
+    double rom[3];            /* sim thread: largest axial rotation, flexion, extension (rad) since the last assessment row */
     double sim_time, rtf, step_time_s;
     int64_t nstep, warnings;
     int resume_running;       /* from a checkpoint: whether to continue running */

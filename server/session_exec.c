@@ -1,6 +1,7 @@
 /* Session commands, executed on the sim thread between steps. Every argument is validated
  * before anything changes; an error reply leaves the simulation as it was. */
 #include "daemon.h"
+#include "assessment.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -192,16 +193,21 @@ char *pd_session_exec(pd_session *s, pd_cmd *c, ptp_err *result)
         TRY(ptp_args_only(args, allowed, err, sizeof err));
         TRY(ptp_arg_int(args, "n", 0, 1, MAX_STEPS, &n, err, sizeof err));
         if (is_running(s)) ERR(PTP_ERR_CONFLICT, "step needs a paused session; pause session %u first", s->id);
-        for (long long i = 0; i < n; i++) pt_step(s->m, s->d);
+        for (long long i = 0; i < n; i++) {
+            pt_step(s->m, s->d);
+            pd_assessment_track(s);
+        }
         return ptp_reply_ok(id, json_pack("{s:I,s:f,s:I}", "steps", (json_int_t)n, "time_s", s->d->time,
                                           "nstep", (json_int_t)s->d->nstep));
     }
     if (strcmp(op, "reset") == 0) {
         TRY(ptp_args_only(args, only_session, err, sizeof err));
         pt_reset(s->m, s->d);
+        pd_assessment_clear(s);
         state_event(s, op);
         return ptp_reply_ok(id, json_pack("{s:f,s:o}", "time_s", s->d->time, "state_hash", hash_json(s)));
     }
+    if (strcmp(op, "assessment_record") == 0) return pd_assessment_record(s, id, args, result);
     if (strcmp(op, "set_param") == 0) {
         static const char *const allowed[] = {"session", "path", "value", NULL};
         const char *path = NULL;

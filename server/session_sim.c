@@ -2,6 +2,7 @@
  * applies commands between steps, publishes the latest state at the frame rate, writes
  * checkpoints, and measures its achieved real-time factor. It never waits on the network. */
 #include "daemon.h"
+#include "assessment.h"
 #include "haptic.h"
 #include "stats.h"
 
@@ -175,6 +176,7 @@ void *pd_session_sim_main(void *arg)
             while (s->d->time + 0.5 * dt < target) {
                 pd_haptic_step(s);
                 pt_step(s->m, s->d);
+                pd_assessment_track(s);
                 if ((++n & 15) == 0 && pd_now() > slice_end) break;
             }
             t = pd_now();

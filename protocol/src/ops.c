@@ -28,6 +28,7 @@ static const ptp_op_info ops[] = {
     {"restore", CONTROL, 1},
     {"record_start", CONTROL, 1},
     {"record_stop", CONTROL, 1},
+    {"assessment_record", CONTROL, 1},
 };
 
 const ptp_op_info *ptp_op_find(const char *name)

@@ -20,10 +20,10 @@ ARGS = {
     "set_param": {"path": "neck.k_flexion_nm_per_deg", "value": 0.02},
     "apply_force": {"body": "head", "point": [0, 0.15, 0], "force": [1, 0, 0], "duration": 0.5},
     "snapshot": {}, "restore": {"snapshot": 0}, "record_start": {}, "record_stop": {},
-    "close_session": {"session": 99},
+    "assessment_record": {"position": "role test"}, "close_session": {"session": 99},
 }
 CONTROL = {"load_scenario", "close_session", "start", "pause", "resume", "step", "reset", "set_param",
-           "apply_force", "snapshot", "restore", "record_start", "record_stop"}
+           "apply_force", "snapshot", "restore", "record_start", "record_stop", "assessment_record"}
 ALLOWED = {
     "viewer": set(ARGS) - CONTROL,
     "instructor": set(ARGS),
