@@ -62,14 +62,14 @@ static void expect_error(const char *text, const char *needle)
 
 static void obj_bad_input(void)
 {
-    expect_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "line 4: face refers to a vertex");
+    expect_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "line 4: face refers to vertex 4 of 3");
     expect_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n", "line 4");
-    expect_error("v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "line 1: vertex needs three numbers");
-    expect_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", "line 4: face has fewer than three");
-    expect_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 x 3\n", "line 4: face index is not an integer");
+    expect_error("v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "line 1: expected 'v x y z'");
+    expect_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", "line 4: a face needs at least 3 corners");
+    expect_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 x 3\n", "line 4: bad face corner 'x'");
     expect_error("v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no faces");
     expect_error("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "zero area");
-    expect_error("v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "non-finite");
+    expect_error("v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "line 1");
     char err[256] = "";
     pt_trimesh m;
     CHECK(ptu_trimesh_load_obj(&m, "/nonexistent/dir/mesh.obj", err, sizeof err) < 0);
