@@ -93,7 +93,7 @@ static void scenes_that_cannot_collide(void)
     fputs("v 0 0 0\nv 1 0 0\nf 1 2 3\n", f);
     fclose(f);
     snprintf(c, sizeof c, "{\"meshes\": [{\"body\": \"pelvis\", \"obj\": \"%s\"}]}", path);
-    compile_fails(c, HEAD, "line 3: face refers to a vertex not defined before it");
+    compile_fails(c, HEAD, "line 3: face refers to vertex 3 of 2");
     remove(path);
 }
 
