@@ -7,19 +7,8 @@
 #include <string.h>
 
 #include "partus/anatomy.h"
+#include "fail.h"
 #include "partus/error.h"
-
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...)
-{
-    if (err && errsz) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return code;
-}
 
 typedef struct { const char *key; double *dst; double scale; } num_field;
 
@@ -27,7 +16,7 @@ typedef struct { const char *key; double *dst; double scale; } num_field;
 static json_t *preset(json_t *root, const char *path, const char *kind, const char *name, char *err, size_t errsz)
 {
     json_t *p = json_object_get(json_object_get(root, kind), name);
-    if (!json_is_object(p)) fail(err, errsz, PT_ENOENT, "%s: no preset %s.%s", path, kind, name);
+    if (!json_is_object(p)) ptu_fail(err, errsz, PT_ENOENT, "%s: no preset %s.%s", path, kind, name);
     return json_is_object(p) ? p : NULL;
 }
 
@@ -41,10 +30,10 @@ static int read_fields(json_t *p, const char *path, const char *what, const num_
             if (strcmp(key, f[i].key)) continue;
             known = 1;
             if (!json_is_number(v) || !isfinite(json_number_value(v)))
-                return fail(err, errsz, PT_EINVAL, "%s: %s.%s is not a number", path, what, key);
+                return ptu_fail(err, errsz, PT_EINVAL, "%s: %s.%s is not a number", path, what, key);
             *f[i].dst = json_number_value(v) * f[i].scale;
         }
-        if (!known) return fail(err, errsz, PT_EINVAL, "%s: %s has an unknown field \"%s\"", path, what, key);
+        if (!known) return ptu_fail(err, errsz, PT_EINVAL, "%s: %s has an unknown field \"%s\"", path, what, key);
     }
     return 0;
 }
@@ -53,7 +42,7 @@ int pt_head_params_load(const char *path, const char *name, pt_head_params *out,
 {
     json_error_t je;
     json_t *root = json_load_file(path, 0, &je);
-    if (!root) return fail(err, errsz, PT_EINVAL, "%s:%d: %s", path, je.line, je.text);
+    if (!root) return ptu_fail(err, errsz, PT_EINVAL, "%s:%d: %s", path, je.line, je.text);
     pt_head_params p;
     pt_head_params_default(&p);
     const num_field f[] = {{"bpd_cm", &p.bpd_m, 0.01}, {"of_cm", &p.of_m, 0.01}, {"sob_cm", &p.sob_m, 0.01},
@@ -69,7 +58,7 @@ int pt_trunk_params_load(const char *path, const char *name, pt_trunk_params *ou
 {
     json_error_t je;
     json_t *root = json_load_file(path, 0, &je);
-    if (!root) return fail(err, errsz, PT_EINVAL, "%s:%d: %s", path, je.line, je.text);
+    if (!root) return ptu_fail(err, errsz, PT_EINVAL, "%s:%d: %s", path, je.line, je.text);
     pt_trunk_params p;
     pt_trunk_params_default(&p);
     const num_field f[] = {{"bisacromial_cm", &p.bisacromial_m, 0.01}, {"chest_depth_cm", &p.chest_depth_m, 0.01},
@@ -81,7 +70,7 @@ int pt_trunk_params_load(const char *path, const char *name, pt_trunk_params *ou
         json_t *v = json_object_get(pr, "variant");
         const char *s = json_string_value(v);
         if (v && !(s && (!strcmp(s, "whole") || !strcmp(s, "half"))))
-            rc = fail(err, errsz, PT_EINVAL, "%s: %s.variant must be \"whole\" or \"half\"", path, name);
+            rc = ptu_fail(err, errsz, PT_EINVAL, "%s: %s.variant must be \"whole\" or \"half\"", path, name);
         else if (s) p.variant = !strcmp(s, "half") ? PTT_TRUNK_HALF : PTT_TRUNK_WHOLE;
     }
     json_decref(root);

@@ -8,20 +8,9 @@
 #include <string.h>
 
 #include "anatomy_mesh.h"
+#include "fail.h"
 #include "partus/anatomy.h"
 #include "partus/error.h"
-
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...)
-{
-    if (err && errsz) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return code;
-}
 
 void pt_head_params_default(pt_head_params *p)
 {
@@ -32,7 +21,7 @@ void pt_head_params_default(pt_head_params *p)
 static int check_range(const char *name, double v, double lo, double hi, const char *unit, char *err, size_t errsz)
 {
     if (isfinite(v) && v >= lo && v <= hi) return 0;
-    return fail(err, errsz, PT_ERANGE, "head: %s = %g %s is outside [%g, %g]", name, v, unit, lo, hi);
+    return ptu_fail(err, errsz, PT_ERANGE, "head: %s = %g %s is outside [%g, %g]", name, v, unit, lo, hi);
 }
 
 static pt_vec3 sagittal(double elev_deg) { return ptu_v3(0, sin(elev_deg * PT_DEG), cos(elev_deg * PT_DEG)); }
@@ -48,7 +37,7 @@ int pt_anatomy_head(const pt_head_params *p, pt_trimesh *mesh, pt_head_info *inf
         (rc = check_range("fm_posterior_m", p->fm_posterior_m, 0.0, 0.04, "m", err, errsz)))
         return rc;
     if (p->nseg < 8 || p->nseg > 512 || p->nring < 4 || p->nring > 256)
-        return fail(err, errsz, PT_ERANGE, "head: tessellation nseg = %d, nring = %d outside [8, 512] x [4, 256]", p->nseg, p->nring);
+        return ptu_fail(err, errsz, PT_ERANGE, "head: tessellation nseg = %d, nring = %d outside [8, 512] x [4, 256]", p->nseg, p->nring);
     /* Chord of length D along unit n through the centre: n^T M n = 4 / D^2, linear in the three
      * entries (Myy, Myz, Mzz) of the sagittal block. */
     pt_vec3 ns = sagittal(PT_HEAD_SOB_ELEV_DEG), nm = sagittal(PT_HEAD_MV_ELEV_DEG);
@@ -58,13 +47,13 @@ int pt_anatomy_head(const pt_head_params *p, pt_trimesh *mesh, pt_head_info *inf
     double det = a11 * a22 - a12 * a21;
     double myy = (qs * a22 - a12 * qm) / det, myz = (a11 * qm - a21 * qs) / det;
     if (!(myy > 0 && myy * mzz - myz * myz > 0))
-        return fail(err, errsz, PT_EINVAL,
+        return ptu_fail(err, errsz, PT_EINVAL,
                     "head: no ellipsoid has OF %.1f cm, SOB %.1f cm and MV %.1f cm together (the SOB and MV chords do not fit the OF one)",
                     100 * p->of_m, 100 * p->sob_m, 100 * p->mv_m);
     double mxx = 4 / (p->bpd_m * p->bpd_m);
     /* Foramen magnum: the surface point f behind the centre on the lower side. */
     double f = p->fm_posterior_m, disc = myz * myz * f * f - myy * (mzz * f * f - 1);
-    if (!(disc > 0)) return fail(err, errsz, PT_ERANGE, "head: fm_posterior_m = %g m lies behind the head", f);
+    if (!(disc > 0)) return ptu_fail(err, errsz, PT_ERANGE, "head: fm_posterior_m = %g m lies behind the head", f);
     double h = (-myz * f + sqrt(disc)) / myy;
     pt_vec3 c = ptu_v3(0, h, f);
 
@@ -76,7 +65,7 @@ int pt_anatomy_head(const pt_head_params *p, pt_trimesh *mesh, pt_head_info *inf
     double lyy = cp * cp * s1 + sp * sp * s2, lyz = cp * sp * (s1 - s2), lzz = sp * sp * s1 + cp * cp * s2;
     double L[9] = {1 / sqrt(mxx), 0, 0, 0, lyy, lyz, 0, lyz, lzz};
     pt_trimesh m;
-    if (ptu_trimesh_ellipsoid(&m, 1, 1, 1, p->nseg, p->nring) < 0) return fail(err, errsz, PT_ENOMEM, "head: out of memory");
+    if (ptu_trimesh_ellipsoid(&m, 1, 1, 1, p->nseg, p->nring) < 0) return ptu_fail(err, errsz, PT_ENOMEM, "head: out of memory");
     if ((rc = anat_transform(&m, L, c, err, errsz))) return rc;
 
     pt_head_info in;

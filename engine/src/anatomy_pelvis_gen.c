@@ -9,6 +9,7 @@
  *   Each control point of the path is the innermost point of its section, so the landmarks the
  *   pelvimetry finds sit on the requested diameters. */
 #include "anatomy_pelvis_gen.h"
+#include "fail.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -21,18 +22,6 @@
 #define CM 0.01
 #define GAP 0.2    /* cm between sacrum and coccyx */
 #define SI_GAP 0.35 /* cm between sacrum and ilium, nominal: the swept section leans into it */
-
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...)
-{
-    if (err && errsz) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return code;
-}
 
 static pt_vec3 v3(double x, double y, double z) { return ptu_v3(x, y, z); }
 static pt_vec3 unit(double x, double y, double z) { return ptu_v3_normalize(ptu_v3(x, y, z)); }
@@ -133,7 +122,7 @@ static int build_coccyx(const layout *L, pt_vec3 symph_bottom, double outlet_ap,
         if (fabs(q) <= R) break;
     }
     if (len > 6.0 * L->k)
-        return fail(err, errsz, PT_ERANGE, "pelvis: outlet AP %.1f cm cannot be reached from a sacrum this shape", outlet_ap);
+        return ptu_fail(err, errsz, PT_ERANGE, "pelvis: outlet AP %.1f cm cannot be reached from a sacrum this shape", outlet_ap);
     double d = acos(q / R), best = 0, bestd = INFINITY;
     for (int s = -1; s <= 1; s += 2) {
         double phi = alpha + s * d, diff = remainder(phi - phi_t, 2 * PT_PI);
@@ -226,7 +215,7 @@ int anat_pelvis_build(const pt_pelvimetry *g, pt_pelvis *pv, char *err, size_t e
     double lo = 0.3 * L.k, hi = 9.0 * L.k, want = 100 * g->sacral_depth_m;
     bezier blo = sacral_curve(prom, joint, lo), bhi = sacral_curve(prom, joint, hi);
     if (want < curve_depth(&blo) || want > curve_depth(&bhi))
-        return fail(err, errsz, PT_ERANGE, "pelvis: sacral depth %.1f cm is outside what this sacrum reaches (%.1f-%.1f cm)", want,
+        return ptu_fail(err, errsz, PT_ERANGE, "pelvis: sacral depth %.1f cm is outside what this sacrum reaches (%.1f-%.1f cm)", want,
                     curve_depth(&blo), curve_depth(&bhi));
     for (int it = 0; it < 60; it++) {
         double mid = 0.5 * (lo + hi);
@@ -241,7 +230,7 @@ int anat_pelvis_build(const pt_pelvimetry *g, pt_pelvis *pv, char *err, size_t e
     int rc = 0;
     if (build_hip(&L, g, 1, &bones[PTT_HIP_LEFT], &sb) < 0 || build_hip(&L, g, -1, &bones[PTT_HIP_RIGHT], &sb) < 0 ||
         build_sacrum(&L, &bones[PTT_SACRUM]) < 0)
-        rc = fail(err, errsz, PT_ENOMEM, "pelvis: out of memory");
+        rc = ptu_fail(err, errsz, PT_ENOMEM, "pelvis: out of memory");
     if (!rc) rc = build_coccyx(&L, sb, 100 * g->outlet_ap_m, &bones[PTT_COCCYX], err, errsz);
     /* cm in the pelvis frame -> m in the standing frame. */
     double th = PELVIS_GEN_INCLINATION_DEG * PT_DEG, ct = cos(th), st = sin(th);

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "anatomy_pelvis_gen.h"
+#include "fail.h"
 #include "trimesh.h"
 #include "partus/error.h"
 
@@ -15,18 +16,6 @@
 #define TOL 2e-4   /* m, the aim of the correction rounds */
 #define ACCEPT 2e-3 /* m, the largest error accepted when the rounds run out */
 #define ROUNDS 8
-
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...)
-{
-    if (err && errsz) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return code;
-}
 
 static double *field(pt_pelvimetry *p, int i)
 {
@@ -50,10 +39,10 @@ int pt_anatomy_pelvis_procedural(const pt_pelvimetry *p, pt_pelvis *out, char *e
     for (int i = 0; i < NFIELD; i++) {
         double v = *field(&want, i);
         if (!isfinite(v) || v < lo[i] || v > hi[i])
-            return fail(err, errsz, PT_ERANGE, "pelvis: %s = %g is outside [%g, %g]", names[i], v, lo[i], hi[i]);
+            return ptu_fail(err, errsz, PT_ERANGE, "pelvis: %s = %g is outside [%g, %g]", names[i], v, lo[i], hi[i]);
     }
     if (want.interspinous_m >= want.inlet_transverse_m - 0.01)
-        return fail(err, errsz, PT_ERANGE, "pelvis: interspinous %.1f cm must be at least 1 cm below the inlet transverse %.1f cm",
+        return ptu_fail(err, errsz, PT_ERANGE, "pelvis: interspinous %.1f cm must be at least 1 cm below the inlet transverse %.1f cm",
                     100 * want.interspinous_m, 100 * want.inlet_transverse_m);
     pt_pelvis best;
     memset(&best, 0, sizeof best);
@@ -63,7 +52,7 @@ int pt_anatomy_pelvis_procedural(const pt_pelvimetry *p, pt_pelvis *out, char *e
         pt_pelvis cur;
         memset(&cur, 0, sizeof cur);
         for (int b = 0; b < PTT_PELVIS_NBONE && !rc; b++)
-            if (!(cur.bone[b] = calloc(1, sizeof(pt_trimesh)))) rc = fail(err, errsz, PT_ENOMEM, "pelvis: out of memory");
+            if (!(cur.bone[b] = calloc(1, sizeof(pt_trimesh)))) rc = ptu_fail(err, errsz, PT_ENOMEM, "pelvis: out of memory");
         if (!rc) rc = anat_pelvis_build(&g, &cur, err, errsz);
         if (!rc) rc = pt_anatomy_pelvis_frame(&cur, err, errsz);
         if (rc) {
@@ -83,7 +72,7 @@ int pt_anatomy_pelvis_procedural(const pt_pelvimetry *p, pt_pelvis *out, char *e
         }
     }
     if (!rc && best_err > ACCEPT)
-        rc = fail(err, errsz, PT_ERANGE, "pelvis: these diameters do not fit together (off by %.1f mm after %d rounds)",
+        rc = ptu_fail(err, errsz, PT_ERANGE, "pelvis: these diameters do not fit together (off by %.1f mm after %d rounds)",
                   1000 * best_err, ROUNDS);
     if (rc) {
         pt_anatomy_pelvis_free(&best);

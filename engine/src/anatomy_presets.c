@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "partus/anatomy.h"
+#include "fail.h"
 #include "partus/error.h"
 
 static const char *const type_names[PTT_PELVIS_NTYPE] = {"gynecoid", "android", "anthropoid", "platypelloid"};
@@ -43,31 +44,19 @@ int pt_pelvis_type_from_name(const char *name)
 
 const char *pt_pelvis_type_name(int type) { return type >= 0 && type < PTT_PELVIS_NTYPE ? type_names[type] : NULL; }
 
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...)
-{
-    if (err && errsz) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return code;
-}
-
 int pt_pelvimetry_preset_load(const char *path, const char *name, pt_pelvimetry *p, char *err, size_t errsz)
 {
     json_error_t je;
     json_t *root = json_load_file(path, 0, &je);
-    if (!root) return fail(err, errsz, PT_EINVAL, "%s:%d: %s", path, je.line, je.text);
+    if (!root) return ptu_fail(err, errsz, PT_EINVAL, "%s:%d: %s", path, je.line, je.text);
     json_t *pr = json_object_get(json_object_get(root, "presets"), name);
     int rc = 0;
     double v[7];
-    if (!json_is_object(pr)) rc = fail(err, errsz, PT_ENOENT, "%s: no preset presets.%s", path, name);
+    if (!json_is_object(pr)) rc = ptu_fail(err, errsz, PT_ENOENT, "%s: no preset presets.%s", path, name);
     for (int i = 0; i < 7 && !rc; i++) {
         json_t *x = json_object_get(pr, keys[i]);
         if (!json_is_number(x) || !isfinite(json_number_value(x)))
-            rc = fail(err, errsz, PT_EINVAL, "%s: presets.%s.%s is not a number", path, name, keys[i]);
+            rc = ptu_fail(err, errsz, PT_EINVAL, "%s: presets.%s.%s is not a number", path, name, keys[i]);
         else v[i] = json_number_value(x);
     }
     json_decref(root);

@@ -8,20 +8,9 @@
 #include <string.h>
 
 #include "anatomy_mesh.h"
+#include "fail.h"
 #include "partus/anatomy.h"
 #include "partus/error.h"
-
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...)
-{
-    if (err && errsz) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return code;
-}
 
 void pt_trunk_params_default(pt_trunk_params *p)
 {
@@ -32,7 +21,7 @@ void pt_trunk_params_default(pt_trunk_params *p)
 static int check_range(const char *name, double v, double lo, double hi, const char *unit, char *err, size_t errsz)
 {
     if (isfinite(v) && v >= lo && v <= hi) return 0;
-    return fail(err, errsz, PT_ERANGE, "trunk: %s = %g %s is outside [%g, %g]", name, v, unit, lo, hi);
+    return ptu_fail(err, errsz, PT_ERANGE, "trunk: %s = %g %s is outside [%g, %g]", name, v, unit, lo, hi);
 }
 
 int pt_anatomy_trunk(const pt_trunk_params *p, pt_trimesh *mesh, pt_trunk_info *info, char *err, size_t errsz)
@@ -45,13 +34,13 @@ int pt_anatomy_trunk(const pt_trunk_params *p, pt_trimesh *mesh, pt_trunk_info *
         (rc = check_range("mass_kg", p->mass_kg, 0.5, 6.0, "kg", err, errsz)))
         return rc;
     if (p->variant != PTT_TRUNK_WHOLE && p->variant != PTT_TRUNK_HALF)
-        return fail(err, errsz, PT_EINVAL, "trunk: variant %d is neither whole (0) nor half (1)", p->variant);
+        return ptu_fail(err, errsz, PT_EINVAL, "trunk: variant %d is neither whole (0) nor half (1)", p->variant);
     if (p->nseg < 8 || p->nseg > 512 || p->nring < 4 || p->nring > 256)
-        return fail(err, errsz, PT_ERANGE, "trunk: tessellation nseg = %d, nring = %d outside [8, 512] x [4, 256]", p->nseg, p->nring);
+        return ptu_fail(err, errsz, PT_ERANGE, "trunk: tessellation nseg = %d, nring = %d outside [8, 512] x [4, 256]", p->nseg, p->nring);
     double a = 0.5 * p->bisacromial_m, c = 0.5 * p->chest_depth_m, up = p->shoulder_drop_m, down = p->length_m - up;
     double cut = p->variant == PTT_TRUNK_HALF ? -0.5 * p->length_m : -p->length_m;
     pt_trimesh m;
-    if (ptu_trimesh_ellipsoid(&m, 1, 1, 1, p->nseg, p->nring) < 0) return fail(err, errsz, PT_ENOMEM, "trunk: out of memory");
+    if (ptu_trimesh_ellipsoid(&m, 1, 1, 1, p->nseg, p->nring) < 0) return ptu_fail(err, errsz, PT_ENOMEM, "trunk: out of memory");
     anat_builder b = {0};
     for (int i = 0; i < m.nvert; i++) {
         const double *v = m.vert + 3 * i;

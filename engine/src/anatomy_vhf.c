@@ -9,23 +9,12 @@
 #include <unistd.h>
 
 #include "anatomy_mesh.h"
+#include "fail.h"
 #include "gltf.h"
 #include "partus/anatomy.h"
 #include "partus/error.h"
 
 static const char *const obj_names[PTT_PELVIS_NBONE] = {"VH_F_hip_bone_L", "VH_F_hip_bone_R", "VH_F_sacrum", "VH_F_coccyx"};
-
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
-static int fail(char *err, size_t errsz, int code, const char *fmt, ...)
-{
-    if (err && errsz) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return code;
-}
 
 void pt_anatomy_pelvis_free(pt_pelvis *pv)
 {
@@ -39,7 +28,7 @@ void pt_anatomy_pelvis_free(pt_pelvis *pv)
 static int alloc_bones(pt_pelvis *pv, char *err, size_t errsz)
 {
     for (int b = 0; b < PTT_PELVIS_NBONE; b++)
-        if (!(pv->bone[b] = calloc(1, sizeof(pt_trimesh)))) return fail(err, errsz, PT_ENOMEM, "pelvis: out of memory");
+        if (!(pv->bone[b] = calloc(1, sizeof(pt_trimesh)))) return ptu_fail(err, errsz, PT_ENOMEM, "pelvis: out of memory");
     return 0;
 }
 
@@ -61,7 +50,7 @@ static int load_glb(const char *path, pt_pelvis *pv, char *err, size_t errsz)
         for (int k = 0; k < 3 && glb_nodes[b][k] && !rc; k++) {
             int node = ptu_glb_find_node(&g, glb_nodes[b][k]);
             if (node < 0) {
-                rc = fail(err, errsz, PT_EINVAL, "pelvis: %s has no node %s", path, glb_nodes[b][k]);
+                rc = ptu_fail(err, errsz, PT_EINVAL, "pelvis: %s has no node %s", path, glb_nodes[b][k]);
                 break;
             }
             /* Weld each part on its own: the parts touch, and welding across them would join shells. */
@@ -69,7 +58,7 @@ static int load_glb(const char *path, pt_pelvis *pv, char *err, size_t errsz)
             if ((rc = ptu_glb_node_triangles(&g, node, &part, err, errsz)) >= 0) {
                 rc = 0;
                 part.nv = anat_weld(part.v, part.nv, part.t, &part.nt, 1e-7);
-                if (part.nv < 0) rc = fail(err, errsz, PT_ENOMEM, "pelvis: out of memory");
+                if (part.nv < 0) rc = ptu_fail(err, errsz, PT_ENOMEM, "pelvis: out of memory");
                 else anat_append(&all, &part);
             }
             anat_builder_free(&part);
@@ -87,7 +76,7 @@ int pt_anatomy_pelvis_vhf(const char *dir, int decimated, pt_pelvis *out, char *
     memset(out, 0, sizeof *out);
     if (!dir) dir = pt_anatomy_dir(NULL, dbuf, sizeof dbuf);
     if (!dir)
-        return fail(err, errsz, PT_ENOENT,
+        return ptu_fail(err, errsz, PT_ENOENT,
                     "pelvis: no anatomy directory (set PARTUS_ANATOMY_DIR or run `make fetch-anatomy`)");
     int rc = alloc_bones(out, err, errsz);
     snprintf(path, sizeof path, "%s/%s%s.obj", dir, obj_names[0], decimated ? "_12k" : "");
@@ -99,10 +88,10 @@ int pt_anatomy_pelvis_vhf(const char *dir, int decimated, pt_pelvis *out, char *
     } else if (!rc) {
         snprintf(path, sizeof path, "%s/VH_F_Pelvis.glb", dir);
         if (decimated)
-            rc = fail(err, errsz, PT_ENOENT, "pelvis: %s has no %s_12k.obj; the decimated pelvis needs the *_12k.obj parts",
+            rc = ptu_fail(err, errsz, PT_ENOENT, "pelvis: %s has no %s_12k.obj; the decimated pelvis needs the *_12k.obj parts",
                       dir, obj_names[0]);
         else if (access(path, R_OK) != 0)
-            rc = fail(err, errsz, PT_ENOENT, "pelvis: %s has neither %s.obj nor VH_F_Pelvis.glb", dir, obj_names[0]);
+            rc = ptu_fail(err, errsz, PT_ENOENT, "pelvis: %s has neither %s.obj nor VH_F_Pelvis.glb", dir, obj_names[0]);
         else rc = load_glb(path, out, err, errsz);
     }
     if (!rc) rc = pt_anatomy_pelvis_frame(out, err, errsz);
