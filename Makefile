@@ -9,6 +9,7 @@ CC       ?= gcc
 BUILD    ?= build
 ASAN     := $(BUILD)/asan
 OPT      ?= -O2
+JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 WARN     := -Wall -Wextra -Werror
 CFLAGS_BASE := -std=c11 -D_DEFAULT_SOURCE -D_GNU_SOURCE $(WARN) -fopenmp -g \
                -Iengine/include -Iengine/src -Itests/harness -I/usr/include/suitesparse
@@ -75,15 +76,15 @@ all: $(BINARIES)
 check-tests: all $(TEST_PROGRAMS)
 
 test: deps
-	@$(MAKE) --no-print-directory check-tests
+	@$(MAKE) --no-print-directory -j$(JOBS) check-tests
 	@tests/run.sh $(BUILD)
 
 bench: deps
-	@$(MAKE) --no-print-directory all $(BENCH_TARGETS)
+	@$(MAKE) --no-print-directory -j$(JOBS) all $(BENCH_TARGETS)
 	@tests/bench/run.sh $(BUILD)
 
 run: deps
-	@$(MAKE) --no-print-directory all
+	@$(MAKE) --no-print-directory -j$(JOBS) all
 	@deploy/run-default.sh $(BUILD)
 
 clean:
