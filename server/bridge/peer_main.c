@@ -39,7 +39,7 @@ typedef struct {
     ptb_link_server *link;
     FILE *log;
     uint64_t every;   /* simulation ticks per model */
-    int nan_sent, arm_sent;
+    int arm_sent;
     int ndev; /* devices of the connected bridge, 0 until it says */
     ptb_workspace ws[PTB_MAX_DEVICES];
     ptb_coupling cp[PTB_MAX_DEVICES];
@@ -55,10 +55,9 @@ static void publish(peer *p, int dev, ptb_model *m, uint64_t state_t_ns, double 
 {
     m->t_ns = ptb_now_ns() - (uint64_t)(p->o.stamp_age_s * 1e9);
     m->state_t_ns = state_t_ns;
-    if (!p->nan_sent && t >= p->o.nan_at_s) {
-        m->k_n_per_m[0] = NAN;
-        p->nan_sent = 1;
-    }
+    /* a NaN model for 20 ms: the server's latest-wins slot may overwrite any single model
+       before it is sent, so one NaN model alone would not always reach the bridge */
+    if (t >= p->o.nan_at_s && t < p->o.nan_at_s + 0.02) m->k_n_per_m[0] = NAN;
     ptb_link_server_publish(p->link, dev, m);
 }
 
@@ -173,7 +172,7 @@ static void usage(FILE *f)
             "                                     grasp points of devices 0 and 1 on the head (m, pivot at 0)\n"
             "  --coupling-k N/M --coupling-b NS/M --scene-box X0,Y0,Z0,X1,Y1,Z1\n"
             "  --stamp-age-ms MS   stamp every model this much in the past\n"
-            "  --nan-at S          send one model holding a NaN at S seconds\n"
+            "  --nan-at S          send models holding a NaN for 20 ms from S seconds\n"
             "  --arm-at S          ask the bridge to re-arm at S seconds\n"
             "  --silent-at S       stop sending models at S seconds\n"
             "  --duration S        exit after S seconds\n"
