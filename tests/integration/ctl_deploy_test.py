@@ -216,14 +216,14 @@ def container_libraries():
     assert m, "no apt-get install in the Containerfile's runtime stage"
     listed = m.group(1).replace("\\", " ").split()
     # what apt installs for them: the packages and everything they depend on, from dpkg's records
-    installed, todo = set(), list(listed)
-    while todo:
-        pkg = todo.pop()
+    installed, pending = set(), list(listed)
+    while pending:
+        pkg = pending.pop()
         if pkg in installed:
             continue
         installed.add(pkg)
         deps = run("dpkg-query", "-W", "-f=${Pre-Depends}, ${Depends}", pkg).stdout
-        todo += [alt.split()[0].split(":")[0] for alt in re.split(r"[,|]", deps) if alt.strip()]
+        pending += [alt.split()[0].split(":")[0] for alt in re.split(r"[,|]", deps) if alt.strip()]
     needed = {}
     for prog in ("partusd", "partusctl", "partus"):
         for line in run("ldd", os.path.join(PREFIX, "bin", prog)).stdout.splitlines():

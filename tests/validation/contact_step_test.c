@@ -1,43 +1,13 @@
 /* Contact inside pt_step: no allocation, snapshots carry the manifolds and friction springs
  * (restore then step equals stepping on), reset clears them, and the contact accessors check
- * their index. (Built without sanitizers: it replaces malloc with counting wrappers.) */
-#include <stdatomic.h>
+ * their index. (Built without sanitizers: it replaces malloc with counting wrappers, tests/harness/alloc_count.h.) */
 #include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
 #include "partus/partus.h"
 
-extern void *__libc_malloc(size_t);
-extern void *__libc_calloc(size_t, size_t);
-extern void *__libc_realloc(void *, size_t);
-extern void *__libc_memalign(size_t, size_t);
-extern void __libc_free(void *);
-
-static atomic_long allocations;
-static atomic_int counting;
-
-void *malloc(size_t n)
-{
-    if (atomic_load(&counting)) atomic_fetch_add(&allocations, 1);
-    return __libc_malloc(n);
-}
-void *calloc(size_t n, size_t s)
-{
-    if (atomic_load(&counting)) atomic_fetch_add(&allocations, 1);
-    return __libc_calloc(n, s);
-}
-void *realloc(void *p, size_t n)
-{
-    if (atomic_load(&counting)) atomic_fetch_add(&allocations, 1);
-    return __libc_realloc(p, n);
-}
-void *aligned_alloc(size_t a, size_t n)
-{
-    if (atomic_load(&counting)) atomic_fetch_add(&allocations, 1);
-    return __libc_memalign(a, n);
-}
-void free(void *p) { __libc_free(p); }
+#include "alloc_count.h"
 
 /* A box sliding and a head settling: both contact kinds, friction springs in use. */
 static const char *SCENE =
@@ -72,10 +42,10 @@ static void steps_allocate_nothing(void)
     if (!m) return;
     pt_data *d = pt_data_create(m);
     pt_step(m, d);
-    atomic_store(&counting, 1);
+    atomic_store(&alloc_counting, 1);
     for (int i = 0; i < 2000; i++) pt_step(m, d);
-    atomic_store(&counting, 0);
-    CHECK_EQ_INT(atomic_load(&allocations), 0);
+    atomic_store(&alloc_counting, 0);
+    CHECK_EQ_INT(atomic_load(&alloc_calls), 0);
     CHECK(pt_contact_count(m, d) > 0);
     pt_data_free(d);
     pt_model_free(m);
