@@ -8,21 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int shape_to_convex(int shape, const double *size, pt_convex *out)
-{
-    memset(out, 0, sizeof *out);
-    switch (shape) {
-    case PT_SHAPE_SPHERE: out->type = PTT_CONVEX_SPHERE; break;
-    case PT_SHAPE_ELLIPSOID: out->type = PTT_CONVEX_ELLIPSOID; break;
-    case PT_SHAPE_BOX: out->type = PTT_CONVEX_BOX; break;
-    case PT_SHAPE_CAPSULE: out->type = PTT_CONVEX_CAPSULE; break;
-    case PT_SHAPE_CYLINDER: out->type = PTT_CONVEX_CYLINDER; break;
-    default: return -1;
-    }
-    memcpy(out->size, size, sizeof out->size);
-    return 0;
-}
-
 static int build_mesh(const spec_contact_mesh *s, pt_contact_mesh *cm, char *err, size_t errsz)
 {
     char inner[256] = "";
@@ -92,7 +77,7 @@ int contact_compile(const pt_model *m, const spec_contact *c, pt_contact_model *
     for (int b = 0; b < m->nbody; b++) {
         if (!wants_convex(m, c, b)) continue;
         pt_convex *cv = &cm->convex[cm->nconvex];
-        if (shape_to_convex(m->body_shape[b], &m->body_size[3 * b], cv) < 0) {
+        if (ptu_convex_from_shape(m->body_shape[b], &m->body_size[3 * b], cv) < 0) {
             snprintf(err, errsz, "contact.bodies: '%s' has no shape to collide with", m->body_name[b]);
             goto fail;
         }

@@ -3,6 +3,24 @@
 #include "contact_shape.h"
 
 #include <stdio.h>
+#include <string.h>
+
+#include "partus/model.h"
+
+int ptu_convex_from_shape(int shape, const double *size, pt_convex *out)
+{
+    memset(out, 0, sizeof *out);
+    switch (shape) {
+    case PT_SHAPE_SPHERE: out->type = PTT_CONVEX_SPHERE; break;
+    case PT_SHAPE_ELLIPSOID: out->type = PTT_CONVEX_ELLIPSOID; break;
+    case PT_SHAPE_BOX: out->type = PTT_CONVEX_BOX; break;
+    case PT_SHAPE_CAPSULE: out->type = PTT_CONVEX_CAPSULE; break;
+    case PT_SHAPE_CYLINDER: out->type = PTT_CONVEX_CYLINDER; break;
+    default: return -1;
+    }
+    memcpy(out->size, size, sizeof out->size);
+    return 0;
+}
 
 int ptu_convex_check(const pt_convex *s, char *err, size_t errsz)
 {

@@ -32,6 +32,9 @@ typedef struct {
     double margin;
 } pt_convex_pose;
 
+/* The convex shape of a body's primitive (enum ptt_shape of partus/model.h); -1 for none. */
+int ptu_convex_from_shape(int shape, const double *size, pt_convex *out);
+
 /* Checks sizes and points; returns 0 or -1 with a message naming the bad field. */
 int ptu_convex_check(const pt_convex *s, char *err, size_t errsz);
 

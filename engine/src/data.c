@@ -66,6 +66,10 @@ void pt_reset(const pt_model *m, pt_data *d)
     for (int i = 0; i < PT_LABOUR_NEVENT; i++) d->event_time[i] = -1;
     memset(d->labour_track, 0, sizeof(double) * PT_LABOUR_NTRACK);
     memset(d->contact_state, 0, sizeof(double) * contact_state_len(m));
+    memset(d->tissue_u, 0, sizeof(double) * 3 * tissue_node_len(m));
+    memset(d->tissue_u_prev, 0, sizeof(double) * 3 * tissue_node_len(m));
+    memset(d->tissue_clock, 0, sizeof(double) * tissue_clock_len(m));
+    memset(d->tissue_contact, 0, sizeof(double) * tissue_contact_len(m));
 #define ZERO_FIELD(type, name, count) memset(d->name, 0, sizeof(type) * (size_t)(count));
     PT_DERIVED_ARRAYS(ZERO_FIELD)
 #undef ZERO_FIELD

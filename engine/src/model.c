@@ -5,6 +5,7 @@
 #include "state_fields.h"
 #include "partus/param.h"
 #include "contact_model.h"
+#include "tissue_model.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -194,6 +195,10 @@ pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
         pt_model_free(m);
         return NULL;
     }
+    if (tissue_compile(m, s->tissue, s->ntissue, &m->tissues, err, errsz) < 0) {
+        pt_model_free(m);
+        return NULL;
+    }
     compile_labour(m, s);
     if (model_build_params(m, bushing_p, s->has_labour ? s->labour.p : NULL) < 0) goto oom;
     model_build_layout(m);
@@ -217,6 +222,7 @@ void pt_model_free(pt_model *m)
                       m->bushing_param_adr, m->load, m->param_info, m->param_default};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) free(arrays[i]);
     contact_model_free(m->contact);
+    tissue_model_free(m->tissues);
     free(m);
 }
 

@@ -3,6 +3,7 @@
 #include "state_fields.h"
 #include "rigid_system.h"
 #include "labour_fields.h"
+#include "tissue_model.h"
 #include "partus/param.h"
 
 #include <stdio.h>
@@ -26,8 +27,9 @@ int model_build_params(pt_model *m, const double *bushing_p, const double *labou
     int runtime_fields = 0;
     for (int i = 0; i < pt_bushing_nfields; i++) runtime_fields += pt_bushing_fields[i].runtime;
     int nlabour = labour_p ? PT_LABOUR_NPARAM : 0;
-    m->nslot = m->nbushing * PT_BUSHING_NPARAM + 2 * m->nbody + nlabour;
-    m->nparam = m->nbushing * runtime_fields + 2 * m->nbody + nlabour;
+    int ntissue_p = m->tissues ? m->tissues->ntissue * PT_TISSUE_NPARAM : 0;
+    m->nslot = m->nbushing * PT_BUSHING_NPARAM + 2 * m->nbody + nlabour + ntissue_p;
+    m->nparam = m->nbushing * runtime_fields + 2 * m->nbody + nlabour + ntissue_p;
     m->param_info = calloc((size_t)m->nparam, sizeof *m->param_info);
     m->param_default = calloc((size_t)m->nslot, sizeof(double));
     if (!m->param_info || !m->param_default) return -1;
@@ -60,6 +62,24 @@ int model_build_params(pt_model *m, const double *bushing_p, const double *labou
         m->param_default[slot] = labour_p[f->param];
         describe(&m->param_info[np++], f->section, f->key, f->unit, f->min, f->max, 1.0, slot, f->doc);
     }
+    for (int i = 0; m->tissues && i < m->tissues->ntissue; i++) {
+        pt_tissue *t = &m->tissues->tissue[i];
+        t->param_adr = m->labour_param_adr + nlabour + i * PT_TISSUE_NPARAM;
+        double *v = &m->param_default[t->param_adr];
+        v[PT_TP_BULK] = t->tled.material.bulk;
+        v[PT_TP_SHEAR] = t->tled.material.shear;
+        v[PT_TP_DAMPING] = t->tled.damping;
+        v[PT_TP_FRICTION] = t->friction;
+        /* a stiffer material takes more substeps (tissue_step.c), so the step stays stable */
+        describe(&m->param_info[np++], t->name, "bulk_pa", "Pa", 1e3, 1e8, 1.0, t->param_adr + PT_TP_BULK,
+                 "bulk modulus K of the Neo-Hookean tissue");
+        describe(&m->param_info[np++], t->name, "shear_pa", "Pa", 1e2, 1e7, 1.0, t->param_adr + PT_TP_SHEAR,
+                 "shear modulus G of the Neo-Hookean tissue");
+        describe(&m->param_info[np++], t->name, "damping_per_s", "1/s", 0, 1e4, 1.0, t->param_adr + PT_TP_DAMPING,
+                 "mass-proportional damping of the tissue");
+        describe(&m->param_info[np++], t->name, "friction", "", 0, 10, 1.0, t->param_adr + PT_TP_FRICTION,
+                 "Coulomb friction between the tissue and the fetus");
+    }
     return 0;
 }
 
@@ -88,5 +108,6 @@ void model_build_layout(pt_model *m)
 #undef HASH_FIELD
     m->layout_hash = h;
     /* rollback copy of the state plus the rigid-body system, each 64-byte aligned */
-    m->arena_size = (pt_state_bytes(m) + 64) + rigid_system_bytes(m) + 256 + contact_arena_bytes(m);
+    m->arena_size = (pt_state_bytes(m) + 64) + rigid_system_bytes(m) + 256 + contact_arena_bytes(m) +
+                    tissue_arena_bytes(m);
 }

@@ -135,6 +135,18 @@ void rigid_system_angular_coupling(rigid_system *s, int a, int b, pt_mat3 K, pt_
     couple(s, a, Ja, b, Jb, K, D);
 }
 
+void rigid_system_carried_mass(rigid_system *s, int body, pt_vec3 r, double mass)
+{
+    int f = s->m->body_free_index[body];
+    if (f < 0) return;
+    double J[3][6];
+    point_jacobian(r, 1.0, J);
+    size_t n = (size_t)s->n;
+    double *A = s->A + (size_t)(6 * f) * n + 6 * f;
+    for (int a = 0; a < 6; a++)
+        for (int c = 0; c < 6; c++) A[(size_t)a * n + c] += mass * (J[0][a] * J[0][c] + J[1][a] * J[1][c] + J[2][a] * J[2][c]);
+}
+
 /* In-place Cholesky A = L L^T (lower triangle), then solves for x in rhs. */
 static int cholesky_solve(double *A, double *x, int n)
 {

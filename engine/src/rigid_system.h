@@ -40,6 +40,10 @@ void rigid_system_point_coupling(rigid_system *s, int a, pt_vec3 ra, int b, pt_v
 /* Linearisation of a torque between bodies a and b acting on w_b - w_a. */
 void rigid_system_angular_coupling(rigid_system *s, int a, int b, pt_mat3 K, pt_mat3 D);
 
+/* A point mass (kg) at offset r (world, from the centre of mass) that moves with the body during
+ * the step: it adds to the body's inertia and to nothing else (tissue nodes pressed on it). */
+void rigid_system_carried_mass(rigid_system *s, int body, pt_vec3 r, double mass);
+
 /* Solves for the new velocities and advances positions and orientations by h.
  * Returns -1 when the matrix is not positive definite (the state is left unchanged). */
 int rigid_system_solve(rigid_system *s);

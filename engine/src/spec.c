@@ -8,9 +8,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static const char *const top_keys[] = {"name", "description", "time_step_s", "duration_s",
-                                       "gravity", "bodies", "neck", "loads", "labour", "contact", "bushings", NULL};
+                                       "gravity", "bodies", "neck", "loads", "labour", "contact", "bushings", "tissues", NULL};
 static const char *const body_keys[] = {"name", "mass_kg", "inertia_kg_m2", "linear_damping_ns_per_m",
                                         "rotational_damping_nms_per_deg", "position_m", "orientation",
                                         "com_m", "velocity_m_per_s", "angular_velocity_deg_per_s",
@@ -177,6 +178,56 @@ static int body_named(const pt_spec *s, const char *name)
     return -1;
 }
 
+/* A tissue's relative file name resolves against the scenario's data directory. */
+static void resolve_tissue_file(char *name, size_t size, const char *data_dir, const char *path, const char *key,
+                                spec_errors *e)
+{
+    if (!name[0]) return;
+    char full[1024], p[96];
+    snprintf(p, sizeof p, "%s.%s", path, key);
+    int n = name[0] == '/' ? snprintf(full, sizeof full, "%s", name) : snprintf(full, sizeof full, "%s/%s", data_dir, name);
+    if (n < 0 || (size_t)n >= size) {
+        spec_errorf(e, p, "the resolved path is longer than %zu characters", size - 1);
+        return;
+    }
+    if (access(full, R_OK) != 0) {
+        spec_errorf(e, p, "cannot read %s (relative names resolve against %s)", full, data_dir);
+        return;
+    }
+    memcpy(name, full, (size_t)n + 1);
+}
+
+static void read_tissues(json_t *list, pt_spec *s, spec_errors *e)
+{
+    if (!list) return;
+    if (!json_is_array(list) || json_array_size(list) > PT_SPEC_MAX_TISSUE) {
+        spec_errorf(e, "tissues", "expected a list of at most %d tissues", PT_SPEC_MAX_TISSUE);
+        return;
+    }
+    size_t i;
+    json_t *t;
+    json_array_foreach(list, i, t) {
+        char p[64];
+        spec_path_index(p, sizeof p, "tissues", (int)i);
+        spec_tissue *st = &s->tissue[s->ntissue++];
+        spec_read_tissue(t, p, st, e);
+        resolve_tissue_file(st->mesh_file, sizeof st->mesh_file, s->data_dir, p, "mesh", e);
+        resolve_tissue_file(st->fix_surface, sizeof st->fix_surface, s->data_dir, p, "fix_surface", e);
+        for (int j = 0; j < st->ncontact; j++)
+            if (body_named(s, st->contact[j]) < 0) {
+                char q[96];
+                snprintf(q, sizeof q, "%s.contact_bodies[%d]", p, j);
+                spec_errorf(e, q, "'%s' is not a body of this scenario", st->contact[j]);
+            }
+        for (int j = 0; j + 1 < s->ntissue; j++)
+            if (strcmp(s->tissue[j].name, st->name) == 0) {
+                char q[96];
+                snprintf(q, sizeof q, "%s.name", p);
+                spec_errorf(e, q, "'%s' names an earlier tissue too; names must be unique", st->name);
+            }
+    }
+}
+
 static void read_top(json_t *root, pt_spec *s, spec_errors *e)
 {
     if (!spec_expect_object(root, "", e)) return;
@@ -244,6 +295,8 @@ static void read_top(json_t *root, pt_spec *s, spec_errors *e)
                 spec_errorf(e, p, "frame 'neck' needs a neck section");
         }
     }
+
+    read_tissues(json_object_get(root, "tissues"), s, e);
 
     json_t *contact = json_object_get(root, "contact");
     if (contact) {

@@ -6,10 +6,12 @@
 #include "spec_read.h"
 #include "labour_fields.h"
 #include "contact_spec.h"
+#include "spec_tissue.h"
 
 #define PT_SPEC_MAX_BODY 16
 #define PT_SPEC_MAX_LOAD 32
 #define PT_SPEC_MAX_BUSHING 8
+#define PT_SPEC_MAX_TISSUE 8
 
 typedef struct {
     char name[PT_NAME_LEN];
@@ -81,6 +83,8 @@ struct pt_spec {
     int has_labour;
     spec_labour labour;
     spec_contact contact;   /* contact.enabled = 0 when the scenario has no contact section */
+    int ntissue;            /* the "tissues" section */
+    spec_tissue tissue[PT_SPEC_MAX_TISSUE];
     char data_dir[512];
 };
 

@@ -8,7 +8,7 @@
 
 static const char *const tissue_keys[] = {"name", "mesh", "box", "density_kg_m3", "bulk_pa", "shear_pa",
                                           "damping_per_s", "safety", "target_dt_s", "fix_plane", "fix_surface",
-                                          "fix_distance_m", NULL};
+                                          "fix_distance_m", "friction", "contact_bodies", NULL};
 static const char *const box_keys[] = {"lo_m", "hi_m", "cells", "split", NULL};
 static const char *const plane_keys[] = {"normal", "offset_m", NULL};
 
@@ -38,6 +38,28 @@ static void read_box(json_t *b, const char *path, spec_tissue *t, spec_errors *e
     if (split != 5 && split != 6) {
         spec_path_key(p, sizeof p, path, "split");
         spec_errorf(e, p, "is %g; use 5 or 6 tetrahedra per cell", split);
+    }
+}
+
+static void read_contact_bodies(json_t *list, const char *path, spec_tissue *t, spec_errors *e)
+{
+    t->ncontact = -1;
+    if (!list) return;
+    char p[256];
+    spec_path_key(p, sizeof p, path, "contact_bodies");
+    if (!json_is_array(list) || json_array_size(list) > PT_TISSUE_MAX_BODY) {
+        spec_errorf(e, p, "expected a list of at most %d body names", PT_TISSUE_MAX_BODY);
+        return;
+    }
+    t->ncontact = 0;
+    size_t i;
+    json_t *b;
+    json_array_foreach(list, i, b) {
+        char q[300];
+        spec_path_index(q, sizeof q, p, (int)i);
+        if (!json_is_string(b) || json_string_length(b) == 0 || json_string_length(b) >= PT_NAME_LEN)
+            spec_errorf(e, q, "expected a body name of 1 to %d characters", PT_NAME_LEN - 1);
+        else snprintf(t->contact[t->ncontact++], PT_NAME_LEN, "%s", json_string_value(b));
     }
 }
 
@@ -88,6 +110,8 @@ void spec_read_tissue(json_t *o, const char *path, spec_tissue *t, spec_errors *
             }
         }
     }
+    spec_number(o, "friction", path, "", 0, 10, 0.1, 0, &t->friction, e);
+    read_contact_bodies(json_object_get(o, "contact_bodies"), path, t, e);
     int has_surface = spec_string(o, "fix_surface", path, "", 0, t->fix_surface, sizeof t->fix_surface, e) == 1;
     spec_number(o, "fix_distance_m", path, "m", 0, 0.1, 0.001, 0, &t->fix_distance, e);
     if (!has_surface && json_object_get(o, "fix_distance_m")) {

@@ -4,8 +4,10 @@
  *    "density_kg_m3": 1000, "bulk_pa": 1e6, "shear_pa": 66e3, "damping_per_s": 0,
  *    "safety": 0.9, "target_dt_s": 0,
  *    "fix_plane": {"normal": [0, 1, 0], "offset_m": 0},          nodes with n . x <= offset
- *    "fix_surface": "bone.stl", "fix_distance_m": 0.002}        nodes near a bone surface
- * with "box": {"lo_m": [x, y, z], "hi_m": [x, y, z], "cells": [nx, ny, nz], "split": 5 or 6}. */
+ *    "fix_surface": "bone.stl", "fix_distance_m": 0.002,        nodes near a bone surface
+ *    "friction": 0.1, "contact_bodies": ["head", "trunk"]}       tissue-body contact
+ * with "box": {"lo_m": [x, y, z], "hi_m": [x, y, z], "cells": [nx, ny, nz], "split": 5 or 6}.
+ * Without "contact_bodies" every moving body with a shape touches the tissue. */
 #ifndef PARTUS_SPEC_TISSUE_H
 #define PARTUS_SPEC_TISSUE_H
 
@@ -13,6 +15,9 @@
 
 #include "partus/tled.h"
 #include "spec_read.h"
+#include "partus/model.h"
+
+#define PT_TISSUE_MAX_BODY 8
 
 typedef struct {
     char name[32];
@@ -29,6 +34,9 @@ typedef struct {
     double fix_offset;     /* m */
     char fix_surface[256]; /* "" for none */
     double fix_distance;   /* m */
+    double friction;       /* Coulomb coefficient against the bodies */
+    int ncontact;          /* -1: every moving body with a shape */
+    char contact[PT_TISSUE_MAX_BODY][PT_NAME_LEN];
 } spec_tissue;
 
 /* Reads one tissue object at path (e.g. "tissues[0]"); problems go to e, each naming its path. */

@@ -7,6 +7,7 @@
 #include "partus/data.h"
 #include "labour_track.h"
 #include "contact_model.h"
+#include "tissue_model.h"
 
 /* integration state and inputs: hashed, snapshotted, rolled back */
 #define PT_STATE_SCALARS(X) \
@@ -26,7 +27,11 @@
     X(double, applied_left, PT_MAX_APPLIED)         \
     X(double, event_time, PT_LABOUR_NEVENT)         \
     X(double, labour_track, PT_LABOUR_NTRACK)       \
-    X(double, contact_state, contact_state_len(m))
+    X(double, contact_state, contact_state_len(m))    \
+    X(double, tissue_u, 3 * tissue_node_len(m))       \
+    X(double, tissue_u_prev, 3 * tissue_node_len(m))  \
+    X(double, tissue_clock, tissue_clock_len(m))      \
+    X(double, tissue_contact, tissue_contact_len(m))
 
 /* derived by pt_step: recomputable, not part of the state */
 #define PT_DERIVED_ARRAYS(X)                        \
@@ -37,7 +42,12 @@
     X(double, bushing_force, 3 * m->nbushing)       \
     X(double, bushing_stretch, 3 * m->nbushing)     \
     X(double, labour_out, 4)                        \
-    X(double, contact_force, contact_force_len(m))
+    X(double, contact_force, contact_force_len(m))         \
+    X(double, tissue_f_ext, 3 * tissue_node_len(m))        \
+    X(double, tissue_f_int, 3 * tissue_node_len(m))        \
+    X(double, tissue_fe, 12 * tissue_elem_len(m))          \
+    X(double, tissue_good_u, 3 * tissue_node_len(m))       \
+    X(double, tissue_good_u_prev, 3 * tissue_node_len(m))
 
 /* Bytes of the state (scalars and arrays) of models like m. */
 size_t pt_state_bytes(const pt_model *m);

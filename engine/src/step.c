@@ -4,6 +4,7 @@
 #include "labour.h"
 #include "contact_step.h"
 #include "rigid_system.h"
+#include "tissue_step.h"
 #include "state_fields.h"
 #include "partus/step.h"
 #include "partus/error.h"
@@ -97,12 +98,24 @@ void pt_step(const pt_model *m, pt_data *d)
     labour_apply(&s);
     for (int b = 0; b < m->nbushing; b++) bushing_apply(&s, b);
     if (m->contact) contact_apply(&s);
+    tissue_couple(&s);
+    double *pose0 = tissue_poses_before(m, d);
     int ok = rigid_system_solve(&s) == 0 && state_is_finite(m, d);
+    int tissue_ok = !ok || tissue_advance(m, d, pose0, 1) == 0;
 
-    if (!ok) {
+    if (!ok || !tissue_ok) {
         /* numerical blow-up: keep the last good state and count it */
         pt_state_load(m, d, backup);
         d->warnings++;
+    }
+    if (!tissue_ok) {
+        /* The same motion would invert the tissue again: it and the bodies pressing on it stop,
+         * and for this step the tissue relaxes on its own, without contact. */
+        tissue_stop(m, d);
+        int64_t warnings = d->warnings;
+        pt_state_save(m, d, backup);
+        if (tissue_advance(m, d, NULL, 0) != 0) pt_state_load(m, d, backup);
+        d->warnings = warnings;
     }
     age_applied_forces(d, m->dt);
     d->nstep++;

@@ -28,6 +28,12 @@ typedef struct pt_data {
     double *labour_track;   /* history the event detector keeps (labour_track.h) */
     double *contact_state;  /* contact manifolds and friction springs (engine/src/contact_step.c);
                                read them with pt_contact_get (partus/contact.h) */
+    double *tissue_u;       /* tissue nodes x 3, displacement from the reference mesh, m
+                               (every tissue's nodes in turn; partus/tissue.h) */
+    double *tissue_u_prev;  /* the same one TLED substep earlier */
+    double *tissue_clock;   /* per tissue: substep (s), time (s), substeps, rollbacks */
+    double *tissue_contact; /* per tissue and body it touches: its mean force and torque over the
+                               last step, the nodal mass in contact and its centroid */
 
     /* ---- derived by the last pt_step ---- */
     double *body_force;     /* nbody x 3, total force of the last step, N */
@@ -38,6 +44,10 @@ typedef struct pt_data {
     double *bushing_stretch;/* nbushing x 3, m, child anchor offset from rest, parent anchor axes */
     double *labour_out;     /* 4: leading y (m), station (cm), rotation (deg), expulsion force (N) */
     double *contact_force;  /* contact forces of the last step (pt_contact_get) */
+    double *tissue_f_ext;   /* tissue nodes x 3, N: external nodal forces (zero) */
+    double *tissue_f_int;   /* tissue nodes x 3, N: internal forces of the last substep */
+    double *tissue_fe;      /* tissue elements x 12: element nodal forces (work space) */
+    double *tissue_good_u, *tissue_good_u_prev; /* tissue nodes x 3: TLED's rollback copy */
 
     /* ---- storage ---- */
     void *storage;          /* the one allocation behind every array above (owned) */

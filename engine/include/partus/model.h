@@ -134,6 +134,7 @@ typedef struct pt_model {
 
     struct pt_contact_model *contact; /* collision meshes and body pairs (engine/src/contact_model.h),
                                NULL when the scenario has no contact section */
+    struct pt_tissue_model *tissues; /* soft tissues (engine/src/tissue_model.h), NULL when none */
 
     size_t arena_size;      /* bytes of scratch that pt_step may use */
     unsigned long long layout_hash; /* identifies the state layout for snapshots */

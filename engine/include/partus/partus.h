@@ -17,6 +17,7 @@
 #include "partus/metrics.h"
 #include "partus/labour.h"
 #include "partus/contact.h"
+#include "partus/tissue.h"
 
 /* Library version, "major.minor.patch". */
 const char *pt_version(void);

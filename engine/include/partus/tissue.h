@@ -1,0 +1,48 @@
+/* Soft tissues of a scene (the scenario's "tissues"), for metrics, export and the viewer.
+ * Positions are in the pelvis frame, m; a node's current position is its reference position
+ * plus its displacement. */
+#ifndef PARTUS_TISSUE_H
+#define PARTUS_TISSUE_H
+
+#include "partus/model.h"
+#include "partus/data.h"
+
+typedef struct {
+    const char *name;
+    int nnode, nelem;
+    const double *x0;       /* nnode x 3, reference positions */
+    const int *elem;        /* nelem x 4, node indices */
+    int ntri;
+    const int *tri;         /* ntri x 3, boundary triangles (node indices), counter-clockwise outside */
+    int nfixed;             /* nodes held to bone */
+    double dt_substep;      /* s, the compiled stable TLED substep (after mass scaling) */
+    double mass_scale;      /* density factor of mass scaling (1: none) */
+} pt_tissue_info;
+
+/* Number of tissues (0 for a model without them). */
+int pt_tissue_count(const pt_model *m);
+
+/* Index of the tissue with this name, or -1. */
+int pt_tissue_index(const pt_model *m, const char *name);
+
+/* Tissue i; PT_ERANGE when i is out of range. The pointers live as long as the model. */
+int pt_tissue_get(const pt_model *m, int i, pt_tissue_info *out);
+
+/* Displacements of tissue i's nodes (nnode x 3, m), NULL when i is out of range. */
+const double *pt_tissue_displacement(const pt_model *m, const pt_data *d, int i);
+
+/* What tissue i did in the last step: the total force it exerts on the fetal bodies (N, world),
+ * the nodes in contact with them at the end of the step, and its substeps so far. */
+typedef struct {
+    double force[3];
+    double contact_mass;    /* kg of nodal mass in contact */
+    long substeps;
+    int rollbacks;
+} pt_tissue_status;
+int pt_tissue_status_get(const pt_model *m, const pt_data *d, int i, pt_tissue_status *out);
+
+/* Largest principal stretch (sqrt of the largest eigenvalue of C = F^T F) over tissue i's
+ * elements, and the element that has it; 1 at rest. Computed on demand, O(elements). */
+double pt_tissue_max_stretch(const pt_model *m, const pt_data *d, int i, int *elem);
+
+#endif

@@ -1,0 +1,93 @@
+/* The public view of a scene's soft tissues (partus/tissue.h). */
+#include "partus/tissue.h"
+#include "partus/error.h"
+#include "tissue_model.h"
+#include "tled_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+int pt_tissue_count(const pt_model *m) { return m->tissues ? m->tissues->ntissue : 0; }
+
+int pt_tissue_index(const pt_model *m, const char *name)
+{
+    for (int i = 0; i < pt_tissue_count(m); i++)
+        if (strcmp(m->tissues->tissue[i].name, name) == 0) return i;
+    return -1;
+}
+
+int pt_tissue_get(const pt_model *m, int i, pt_tissue_info *out)
+{
+    if (i < 0 || i >= pt_tissue_count(m)) return PT_ERANGE;
+    const pt_tissue *t = &m->tissues->tissue[i];
+    out->name = t->name;
+    out->nnode = t->tled.nnode;
+    out->nelem = t->tled.nelem;
+    out->x0 = t->tled.x0;
+    out->elem = t->mesh.elem;
+    out->ntri = t->surface.ntri;
+    out->tri = t->surface.tri;
+    out->nfixed = t->tled.nconstrained;
+    out->dt_substep = t->tled.dt_stable;
+    out->mass_scale = t->tled.mass_scale;
+    return PT_OK;
+}
+
+const double *pt_tissue_displacement(const pt_model *m, const pt_data *d, int i)
+{
+    if (i < 0 || i >= pt_tissue_count(m)) return NULL;
+    return d->tissue_u + 3 * (size_t)m->tissues->tissue[i].node_adr;
+}
+
+int pt_tissue_status_get(const pt_model *m, const pt_data *d, int i, pt_tissue_status *out)
+{
+    if (i < 0 || i >= pt_tissue_count(m)) return PT_ERANGE;
+    const pt_tissue *t = &m->tissues->tissue[i];
+    memset(out, 0, sizeof *out);
+    for (int j = 0; j < t->nbody; j++) {
+        const double *c = &d->tissue_contact[(size_t)(t->contact_adr + j) * PT_TISSUE_CONTACT_STRIDE];
+        for (int k = 0; k < 3; k++) out->force[k] += c[k];
+        out->contact_mass += c[6];
+    }
+    const double *clock = d->tissue_clock + (size_t)i * PT_TISSUE_CLOCK_STRIDE;
+    out->substeps = (long)clock[2];
+    out->rollbacks = (int)clock[3];
+    return PT_OK;
+}
+
+/* Largest eigenvalue of a symmetric 3x3 matrix (row-major), by the trigonometric solution of
+ * its characteristic cubic (Smith 1961). */
+static double largest_eigenvalue(const double A[9])
+{
+    double p1 = A[1] * A[1] + A[2] * A[2] + A[5] * A[5];
+    double q = (A[0] + A[4] + A[8]) / 3.0;
+    if (p1 < 1e-30) return fmax(A[0], fmax(A[4], A[8]));
+    double a0 = A[0] - q, a4 = A[4] - q, a8 = A[8] - q;
+    double p = sqrt((a0 * a0 + a4 * a4 + a8 * a8 + 2.0 * p1) / 6.0);
+    double B[9] = {a0 / p, A[1] / p, A[2] / p, A[3] / p, a4 / p, A[5] / p, A[6] / p, A[7] / p, a8 / p};
+    double r = 0.5 * (B[0] * (B[4] * B[8] - B[5] * B[7]) - B[1] * (B[3] * B[8] - B[5] * B[6]) +
+                      B[2] * (B[3] * B[7] - B[4] * B[6]));
+    double phi = r <= -1 ? PT_PI / 3.0 : r >= 1 ? 0.0 : acos(r) / 3.0;
+    return q + 2.0 * p * cos(phi);
+}
+
+double pt_tissue_max_stretch(const pt_model *m, const pt_data *d, int i, int *elem)
+{
+    if (elem) *elem = -1;
+    if (i < 0 || i >= pt_tissue_count(m)) return NAN;
+    const pt_tissue *t = &m->tissues->tissue[i];
+    const double *u = pt_tissue_displacement(m, d, i);
+    double best = 0;
+    for (int e = 0; e < t->tled.nelem; e++) {
+        double X[9], g[4][3], C[9];
+        ptu_tled_element_F(&t->tled, e, u, X, g);
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) C[3 * a + b] = X[a] * X[b] + X[3 + a] * X[3 + b] + X[6 + a] * X[6 + b];
+        double l = largest_eigenvalue(C);
+        if (l > best) {
+            best = l;
+            if (elem) *elem = e;
+        }
+    }
+    return sqrt(best);
+}

@@ -1,0 +1,176 @@
+/* Soft tissues in the step: TLED substeps with projection contact against the moving bodies. */
+#include "tissue_step.h"
+#include "arena.h"
+#include "contact_tissue.h"
+#include "tissue_model.h"
+#include "tled_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+void tissue_couple(rigid_system *s)
+{
+    const pt_tissue_model *tm = s->m->tissues;
+    if (!tm) return;
+    const pt_data *d = s->d;
+    for (int i = 0; i < tm->ntissue; i++) {
+        const pt_tissue *t = &tm->tissue[i];
+        for (int j = 0; j < t->nbody; j++) {
+            const double *c = &d->tissue_contact[(size_t)(t->contact_adr + j) * PT_TISSUE_CONTACT_STRIDE];
+            int b = t->body[j];
+            rigid_system_wrench(s, b, ptu_v3_load(c), ptu_v3_load(c + 3));
+            if (!(c[6] > 0)) continue;
+            pt_vec3 r = ptu_v3_sub(ptu_v3_load(c + 7), ptu_v3_load(&d->body_pos[3 * b]));
+            rigid_system_carried_mass(s, b, r, c[6]);
+        }
+    }
+}
+
+double *tissue_poses_before(const pt_model *m, pt_data *d)
+{
+    if (!m->tissues) return NULL;
+    double *p = arena_take(d, 7 * sizeof(double) * (size_t)m->nbody);
+    for (int b = 0; b < m->nbody; b++) {
+        memcpy(p + 7 * b, &d->body_pos[3 * b], 3 * sizeof(double));
+        memcpy(p + 7 * b + 3, &d->body_quat[4 * b], 4 * sizeof(double));
+    }
+    return p;
+}
+
+/* The TLED model with the runtime material and damping; its stable substep follows the
+ * dilatational wave speed, sqrt(K + 4G/3). */
+static pt_tled_model runtime_tled(const pt_tissue *t, const double *param)
+{
+    pt_tled_model tl = t->tled;
+    const double *p = param + t->param_adr;
+    tl.material.bulk = p[PT_TP_BULK];
+    tl.material.shear = p[PT_TP_SHEAR];
+    tl.damping = p[PT_TP_DAMPING];
+    tl.dt_stable = t->tled.dt_stable * sqrt(t->wave_sq / (p[PT_TP_BULK] + 4.0 / 3.0 * p[PT_TP_SHEAR]));
+    return tl;
+}
+
+/* Body b as the tissue sees it a fraction frac through the step. */
+static pt_tissue_body body_at(const pt_model *m, const pt_data *d, const pt_tissue *t, int j, const double *pose0,
+                              double frac)
+{
+    int b = t->body[j];
+    const double *p0 = pose0 + 7 * b;
+    pt_vec3 c0 = ptu_v3_load(p0), c1 = ptu_v3_load(&d->body_pos[3 * b]);
+    pt_vec3 com = ptu_v3_add(c0, ptu_v3_scale(ptu_v3_sub(c1, c0), frac));
+    pt_vec3 w = ptu_v3_load(&d->body_angvel[3 * b]);
+    pt_quat q = ptu_q_integrate(ptu_q_load(p0 + 3), w, frac * m->dt);
+    pt_tissue_body tb;
+    memset(&tb, 0, sizeof tb);
+    tb.convex = &t->convex[j];
+    tb.quat = q;
+    tb.pos = ptu_v3_sub(com, ptu_q_rotate(q, ptu_v3_load(&m->body_com[3 * b])));
+    tb.motion.pos = com;
+    tb.motion.vel = ptu_v3_load(&d->body_vel[3 * b]);
+    tb.motion.angvel = w;
+    return tb;
+}
+
+/* Whether an element around node n has inverted (J <= min_jacobian) at displacements u. */
+static int around_inverted(const pt_tled_model *tl, const double *u, int n)
+{
+    for (int s = tl->slot_ptr[n]; s < tl->slot_ptr[n + 1]; s++) {
+        int e = (tl->slot[s] / 3) % tl->nelem;
+        double X[9], g[4][3];
+        ptu_tled_element_F(tl, e, u, X, g);
+        double J = X[0] * (X[4] * X[8] - X[5] * X[7]) - X[1] * (X[3] * X[8] - X[5] * X[6]) +
+                   X[2] * (X[3] * X[7] - X[4] * X[6]);
+        if (!(J > tl->min_jacobian)) return 1;
+    }
+    return 0;
+}
+
+/* Projects the tissue's nodes out of each body it touches; adds each body's wrench (scaled by
+ * weight) to its contact block and, when last, records the mass and centroid of the nodes in
+ * contact. x, xp: world positions now and one substep earlier (work space). Returns 1 when a
+ * projection inverted an element next to a node it moved (the next substep would only find
+ * it, and the step's end state must be good to roll back to), else 0. */
+static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_tled_model *tl, double friction,
+                    const double *pose0, double frac, double hs, double weight, int last, double *x, double *xp)
+{
+    int bad = 0;
+    const int n = tl->nnode;
+    double *u = d->tissue_u + 3 * (size_t)t->node_adr, *up = d->tissue_u_prev + 3 * (size_t)t->node_adr;
+    for (int i = 0; i < 3 * n; i++) x[i] = tl->x0[i] + u[i], xp[i] = tl->x0[i] + up[i];
+    pt_tissue_contact_params cp = {friction};
+    for (int j = 0; j < t->nbody; j++) {
+        pt_tissue_body tb = body_at(m, d, t, j, pose0, frac);
+        pt_wrench w = {{0, 0, 0}, {0, 0, 0}};
+        double *c = &d->tissue_contact[(size_t)(t->contact_adr + j) * PT_TISSUE_CONTACT_STRIDE];
+        if (ptu_tissue_project(&cp, &tb, n, x, xp, tl->mass, tl->dmask, hs, &w) == 0) continue;
+        ptu_v3_store(c, ptu_v3_madd(ptu_v3_load(c), w.force, weight));
+        ptu_v3_store(c + 3, ptu_v3_madd(ptu_v3_load(c + 3), w.torque, weight));
+        double mass = 0;
+        pt_vec3 moment = {0, 0, 0};
+        for (int i = 0; i < n; i++) {
+            const double *xi = x + 3 * i;
+            double *ui = u + 3 * i;
+            const double *x0 = tl->x0 + 3 * i;
+            if (xi[0] == x0[0] + ui[0] && xi[1] == x0[1] + ui[1] && xi[2] == x0[2] + ui[2]) continue;
+            for (int k = 0; k < 3; k++) ui[k] = xi[k] - x0[k];
+            bad |= around_inverted(tl, u, i);
+            mass += tl->mass[i];
+            moment = ptu_v3_madd(moment, ptu_v3_load(xi), tl->mass[i]);
+        }
+        if (last && mass > 0) {
+            c[6] = mass;
+            ptu_v3_store(c + 7, ptu_v3_scale(moment, 1.0 / mass));
+        }
+    }
+    return bad;
+}
+
+void tissue_stop(const pt_model *m, pt_data *d)
+{
+    memcpy(d->tissue_u_prev, d->tissue_u, 3 * sizeof(double) * tissue_node_len(m));
+    memset(d->tissue_contact, 0, sizeof(double) * tissue_contact_len(m));
+    for (int i = 0; i < m->tissues->ntissue; i++) {
+        const pt_tissue *t = &m->tissues->tissue[i];
+        for (int j = 0; j < t->nbody; j++) {
+            memset(&d->body_vel[3 * t->body[j]], 0, 3 * sizeof(double));
+            memset(&d->body_angvel[3 * t->body[j]], 0, 3 * sizeof(double));
+        }
+    }
+}
+
+int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_contact)
+{
+    const pt_tissue_model *tm = m->tissues;
+    if (!tm) return 0;
+    size_t mark = arena_mark(d);
+    int bad = 0;
+    for (int i = 0; i < tm->ntissue && !bad; i++) {
+        const pt_tissue *t = &tm->tissue[i];
+        pt_tled_model tl = runtime_tled(t, d->param);
+        size_t n3 = 3 * (size_t)t->node_adr;
+        double *clock = d->tissue_clock + (size_t)i * PT_TISSUE_CLOCK_STRIDE;
+        pt_tled_state st = {d->tissue_u + n3, d->tissue_u_prev + n3, d->tissue_f_ext + n3, clock[0], clock[1], 1.0,
+                            (long)clock[2], (int)clock[3]};
+        pt_tled_scratch w = {d->tissue_fe + 12 * (size_t)t->elem_adr, d->tissue_f_int + n3, d->tissue_good_u + n3,
+                             d->tissue_good_u_prev + n3, 0, 0, 0};
+        double ratio = m->dt / tl.dt_stable;
+        int nsub = ratio > 1 ? (int)ceil(ratio * (1.0 - 1e-12)) : 1;
+        double hs = m->dt / nsub;
+        memset(&d->tissue_contact[(size_t)t->contact_adr * PT_TISSUE_CONTACT_STRIDE], 0,
+               sizeof(double) * PT_TISSUE_CONTACT_STRIDE * (size_t)t->nbody);
+        double *x = t->nbody ? arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode) : NULL;
+        double *xp = t->nbody ? arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode) : NULL;
+        for (int k = 1; k <= nsub && !bad; k++) {
+            bad = pt_tled_advance(&tl, &st, &w, hs) != 0;
+            if (!bad && t->nbody && with_contact)
+                bad = project(m, d, t, &tl, d->param[t->param_adr + PT_TP_FRICTION], pose0, (double)k / nsub, hs,
+                        1.0 / nsub, k == nsub, x, xp);
+        }
+        clock[0] = st.h;
+        clock[1] = st.time;
+        clock[2] = (double)st.steps;
+        clock[3] = st.warnings;
+        arena_release(d, mark);
+    }
+    return bad ? -1 : 0;
+}

@@ -1,0 +1,27 @@
+/* The soft-tissue stage of pt_step. The rigid step first carries last step's tissue forces on
+ * each body, with the nodal mass pressed on it as mass it carries (implicit, so a body lighter
+ * than the tissue it pushes does not chatter); then every tissue advances by TLED substeps,
+ * and after each substep the nodes inside a body are projected onto its surface at its pose of
+ * that instant (the step's motion interpolated). The mean force those projections imply is what
+ * the body feels in the next step. */
+#ifndef PARTUS_TISSUE_STEP_H
+#define PARTUS_TISSUE_STEP_H
+
+#include "rigid_system.h"
+
+/* Adds the tissue wrenches of the last step and the carried nodal mass to the system. */
+void tissue_couple(rigid_system *s);
+
+/* Saves the body poses before the rigid solve (arena); tissue_advance interpolates from them. */
+double *tissue_poses_before(const pt_model *m, pt_data *d);
+
+/* Advances every tissue over the step m->dt that the bodies have just taken from pose0 (as
+ * saved above), projecting its nodes out of them when with_contact. Returns 0, or -1 when an element inverted or a value blew up (the caller rolls
+ * the whole step back). No allocation. */
+int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_contact);
+
+/* Stops (zero velocity) every tissue node and every body a tissue touches: the recovery after a
+ * rolled-back step. */
+void tissue_stop(const pt_model *m, pt_data *d);
+
+#endif

@@ -1,0 +1,204 @@
+/* Soft tissue inside pt_step: a rigid sphere released onto a Neo-Hookean block (a scenario's
+ * "tissues" entry) comes to rest on it, checked against a second method and against itself.
+ *
+ * Second method: the sphere-on-block loop written out by hand, as tests/validation/
+ * contact_sphere_cube_test.c runs it (TLED advance, projection, inelastic sharing of the
+ * sphere's vertical momentum with the nodes it touches), on the same mesh and material. The two
+ * couple the sphere to the tissue differently (pt_step carries last step's tissue force with the
+ * contact nodes' mass; the loop shares momentum within the step), so they agree only at rest,
+ * where both must carry the sphere's weight on the same discrete tissue: the test compares the
+ * rest depth (within 2% of the indentation) and the force (within 0.5% of the weight).
+ * Also: the rest is quiet (kinetic energy below 1e-6 J), mass scaling leaves the rest depth
+ * unchanged, results are bit-identical on 1 and 2 threads, a snapshot resumes bit-identically,
+ * a softer tissue set at run time lets the sphere sink deeper, and a step that would invert an
+ * element is rolled back without NaN. */
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+
+#include "scene.h"
+#include "contact_tissue.h"
+#include "tissue_model.h"
+
+static const double R = 0.03, MASS = 1.0, TOP = 0.04, G = 9.81;
+
+static char *scenario(int cells, double target_dt)
+{
+    static char buf[4096];
+    snprintf(buf, sizeof buf,
+             "{\"name\": \"sphere on block\", \"time_step_s\": 0.001, \"gravity\": true,"
+             " \"bodies\": [{\"name\": \"ball\", \"mass_kg\": %g, \"linear_damping_ns_per_m\": 40,"
+             "  \"position_m\": [0, %.17g, 0], \"shape\": {\"type\": \"sphere\", \"size_m\": [%g, 0, 0]}}],"
+             " \"tissues\": [{\"name\": \"block\", \"box\": {\"lo_m\": [-0.06, 0, -0.06], \"hi_m\": [0.06, %g, 0.06],"
+             "  \"cells\": [%d, %d, %d]}, \"damping_per_s\": 60, \"target_dt_s\": %g, \"friction\": 0,"
+             "  \"fix_plane\": {\"normal\": [0, 1, 0], \"offset_m\": 0}}]}",
+             MASS, TOP + R, R, TOP, cells, (cells + 2) / 3, cells, target_dt);
+    return buf;
+}
+
+typedef struct {
+    double depth, speed, force, kinetic;
+    uint64_t hash;
+    long warnings;
+} rest;
+
+static rest settle(const pt_model *m, pt_data *d, double seconds)
+{
+    scene_run(m, d, seconds);
+    rest r;
+    pt_tissue_status st;
+    CHECK_EQ_INT(pt_tissue_status_get(m, d, 0, &st), PT_OK);
+    r.depth = TOP + R - d->body_pos[1];
+    r.speed = fabs(d->body_vel[1]);
+    r.force = st.force[1];
+    r.kinetic = 0.5 * MASS * (d->body_vel[0] * d->body_vel[0] + d->body_vel[1] * d->body_vel[1] +
+                              d->body_vel[2] * d->body_vel[2]);
+    r.hash = pt_state_hash(m, d);
+    r.warnings = (long)d->warnings;
+    return r;
+}
+
+/* The hand-written loop: vertical sphere, one TLED advance per step, projection, momentum shared
+ * within the step (contact_sphere_cube_test.c's scheme). */
+static double second_method(const pt_model *pm, double seconds)
+{
+    pt_tled_model m = pm->tissues->tissue[0].tled;
+    pt_tled_state s;
+    pt_tled_scratch w;
+    CHECK(pt_tled_state_init(&m, &s) == 0);
+    CHECK(pt_tled_scratch_init(&m, &w, &s) == 0);
+    size_t n3 = 3 * (size_t)m.nnode;
+    double *x = malloc(sizeof(double) * n3), *xp = malloc(sizeof(double) * n3);
+    double h = pm->dt, y = TOP + R, v = 0, c = 40.0;
+    pt_convex sphere = {.type = PTT_CONVEX_SPHERE, .size = {R}};
+    pt_tissue_contact_params p = {0.0};
+    for (long step = 0; step < (long)(seconds / h + 0.5); step++) {
+        double yold = y, vpred = v + h * (-G - c * v / MASS), ypred = y + h * vpred;
+        CHECK_EQ_INT(pt_tled_advance(&m, &s, &w, h), 0);
+        for (size_t i = 0; i < n3; i++) x[i] = m.x0[i] + s.u[i], xp[i] = m.x0[i] + s.u_prev[i];
+        pt_vec3 ctr = {0, ypred, 0};
+        pt_tissue_body b = {&sphere, NULL, NULL, NULL, ctr, ptu_q_identity(), {ctr, {0, vpred, 0}, {0, 0, 0}}};
+        pt_wrench wr = {{0, 0, 0}, {0, 0, 0}};
+        ptu_tissue_project(&p, &b, m.nnode, x, xp, m.mass, m.dmask, h, &wr);
+        double P = 0, mt = 0;
+        for (int n = 0; n < m.nnode; n++) {
+            double dy = x[3 * n + 1] - (m.x0[3 * n + 1] + s.u[3 * n + 1]);
+            if (dy != 0) P += m.mass[n] * dy, mt += m.mass[n];
+        }
+        double d = -P / (MASS + mt);
+        for (int n = 0; n < m.nnode; n++)
+            if (x[3 * n + 1] != m.x0[3 * n + 1] + s.u[3 * n + 1]) x[3 * n + 1] += d;
+        for (size_t i = 0; i < n3; i++) s.u[i] = x[i] - m.x0[i];
+        y = ypred + d;
+        v = (y - yold) / h;
+    }
+    free(x);
+    free(xp);
+    pt_tled_scratch_free(&w);
+    pt_tled_state_free(&s);
+    return TOP + R - y;
+}
+
+static void rests_on_the_tissue_like_the_second_method(void)
+{
+    pt_model *m = scene_compile(scenario(8, 1e-3));
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    rest r = settle(m, d, 3.0);
+    double other = second_method(m, 3.0);
+    printf("sphere %.0f g, R %.0f mm on a %d-element block: depth %.4f mm (second method %.4f mm), "
+           "tissue force %.4f N, weight %.4f N, KE %.2e J\n",
+           1000 * MASS, 1000 * R, m->tissues->nelem, 1000 * r.depth, 1000 * other, r.force, MASS * G, r.kinetic);
+    CHECK(r.depth > 0);
+    CHECK_REL(r.force, MASS * G, 0.005);
+    CHECK_NEAR(r.depth, other, 0.02 * other);
+    CHECK(r.kinetic < 1e-6);
+    CHECK_EQ_INT(r.warnings, 0);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
+static void mass_scaling_keeps_the_rest(void)
+{
+    pt_model *a = scene_compile(scenario(5, 1e-3)), *b = scene_compile(scenario(5, 0));
+    if (!a || !b) return;
+    pt_tissue_info ia, ib;
+    pt_tissue_get(a, 0, &ia);
+    pt_tissue_get(b, 0, &ib);
+    pt_data *da = pt_data_create(a), *db = pt_data_create(b);
+    rest ra = settle(a, da, 3.0), rb = settle(b, db, 3.0);
+    printf("mass scale %.1f: depth %.4f mm; unscaled (substep %.1f us): %.4f mm\n", ia.mass_scale,
+           1000 * ra.depth, 1e6 * ib.dt_substep, 1000 * rb.depth);
+    CHECK(ia.mass_scale > 10 && ib.mass_scale == 1.0);
+    CHECK_NEAR(ra.depth, rb.depth, 0.02 * rb.depth);
+    CHECK_REL(rb.force, MASS * G, 0.005);
+    pt_data_free(da);
+    pt_data_free(db);
+    pt_model_free(a);
+    pt_model_free(b);
+}
+
+static void threads_snapshot_and_runtime_material(void)
+{
+    pt_model *m = scene_compile(scenario(12, 1e-3));
+    if (!m) return;
+    CHECK(m->tissues->nelem >= m->tissues->tissue[0].tled.parallel_min_elems);
+    pt_data *d1 = pt_data_create(m), *d2 = pt_data_create(m);
+    omp_set_num_threads(1);
+    rest r1 = settle(m, d1, 0.5);
+    omp_set_num_threads(2);
+    rest r2 = settle(m, d2, 0.5);
+    CHECK(r1.hash == r2.hash);
+
+    size_t sz = pt_snapshot_size(m);
+    void *snap = malloc(sz);
+    CHECK(pt_snapshot(m, d1, snap, sz) > 0);
+    scene_run(m, d1, 0.2);
+    uint64_t ahead = pt_state_hash(m, d1);
+    CHECK_EQ_INT(pt_restore(m, d2, snap, sz), PT_OK);
+    scene_run(m, d2, 0.2);
+    CHECK(pt_state_hash(m, d2) == ahead);
+    free(snap);
+
+    rest stiff = settle(m, d1, 2.0);
+    char err[256];
+    CHECK_EQ_INT(pt_param_set(m, d1, "block.shear_pa", 33e3, err, sizeof err), PT_OK);
+    CHECK(pt_param_set(m, d1, "block.shear_pa", 1e9, err, sizeof err) != PT_OK);
+    rest soft = settle(m, d1, 2.0);
+    printf("G 66 kPa: depth %.4f mm; G 33 kPa at run time: %.4f mm\n", 1000 * stiff.depth, 1000 * soft.depth);
+    CHECK(soft.depth > 1.1 * stiff.depth);
+    CHECK_REL(soft.force, MASS * G, 0.005);
+    pt_data_free(d1);
+    pt_data_free(d2);
+    pt_model_free(m);
+}
+
+/* A 3 kN blow for 3 ms drives the sphere through the elements under it: the step that would
+ * invert one is rolled back, the sphere and the tissue stop, and the scene settles again. (A
+ * blow that crushes the elements under the sphere flat is not recoverable this way; the scene
+ * then keeps rolling back, and counting it, until it is reset or restored.) */
+static void an_inverting_step_is_rolled_back(void)
+{
+    pt_model *m = scene_compile(scenario(8, 1e-3));
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    settle(m, d, 0.5);
+    const double at[3] = {0, TOP, 0}, push[3] = {0, -3000, 0};
+    CHECK_EQ_INT(pt_apply_force(m, d, 0, at, push, 0.003), PT_OK);
+    scene_run(m, d, 0.02);
+    CHECK(d->warnings > 0);
+    const double *u = pt_tissue_displacement(m, d, 0);
+    int finite = 1;
+    for (int i = 0; i < 3 * m->tissues->nnode; i++) finite &= isfinite(u[i]);
+    CHECK(finite);
+    rest r = settle(m, d, 3.0);
+    printf("after the blow: %ld rolled-back steps; at rest again with depth %.4f mm, force %.4f N\n", r.warnings,
+           1000 * r.depth, r.force);
+    CHECK_REL(r.force, MASS * G, 0.01);
+    CHECK(r.kinetic < 1e-6);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
+CHECK_MAIN("tissue_scene", CASE(rests_on_the_tissue_like_the_second_method), CASE(mass_scaling_keeps_the_rest),
+           CASE(threads_snapshot_and_runtime_material), CASE(an_inverting_step_is_rolled_back))
