@@ -147,6 +147,18 @@ static int write_summary(const char *path, const pt_model *m, const pt_data *d, 
     fprintf(f, "  \"wall_s\": %.6f,\n  \"real_time_factor\": %.3f,\n", wall, wall > 0 ? d->time / wall : 0.0);
     fprintf(f, "  \"warnings\": %lld,\n  \"state_hash\": \"%016llx\",\n", (long long)d->warnings,
             (unsigned long long)pt_state_hash(m, d));
+    fprintf(f, "  \"tissues\": [");
+    for (int i = 0; i < pt_tissue_count(m); i++) {
+        pt_tissue_info ti;
+        pt_tissue_status st;
+        pt_tissue_get(m, i, &ti);
+        pt_tissue_status_get(m, d, i, &st);
+        fprintf(f, "%s\n    {\"name\": \"%s\", \"nodes\": %d, \"elements\": %d, \"mass_scale\": %.6g, "
+                   "\"stable_substep_s\": %.6g, \"substeps\": %ld, \"rollbacks\": %d, \"max_stretch\": %.6g}",
+                i ? "," : "", ti.name, ti.nnode, ti.nelem, ti.mass_scale, ti.dt_substep, st.substeps, st.rollbacks,
+                pt_tissue_max_stretch(m, d, i, NULL));
+    }
+    fprintf(f, "%s],\n", pt_tissue_count(m) ? "\n  " : "");
     fprintf(f, "  \"final\": {\"neck_flexion_deg\": %.6g, \"neck_axial_rotation_deg\": %.6g, "
                "\"neck_lateral_bending_deg\": %.6g, \"kinetic_energy_j\": %.6g}\n}\n",
             x.neck_flexion / PT_DEG, x.neck_axial / PT_DEG, x.neck_lateral / PT_DEG, x.kinetic_energy);

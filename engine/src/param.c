@@ -29,8 +29,8 @@ int pt_param_set(const pt_model *m, pt_data *d, const char *path, double value, 
     const pt_param_info *p = &m->param_info[i];
     if (!isfinite(value) || value < p->min || value > p->max) {
         if (err && errsz)
-            snprintf(err, errsz, "%s: %g %s is outside the allowed range %g to %g %s", path, value, p->unit,
-                     p->min, p->max, p->unit);
+            snprintf(err, errsz, "%s: %g%s%s is outside the allowed range %g to %g%s%s", path, value,
+                     p->unit[0] ? " " : "", p->unit, p->min, p->max, p->unit[0] ? " " : "", p->unit);
         return PT_ERANGE;
     }
     d->param[p->slot] = value * p->scale;

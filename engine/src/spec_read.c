@@ -48,7 +48,8 @@ static int check_range(double v, const char *path, const char *unit, double min,
                        spec_errors *e)
 {
     if (!isfinite(v) || v < min || v > max) {
-        spec_errorf(e, path, "%g %s is outside the allowed range %g to %g %s", v, unit, min, max, unit);
+        spec_errorf(e, path, "%g%s%s is outside the allowed range %g to %g%s%s", v, unit[0] ? " " : "", unit, min, max,
+                    unit[0] ? " " : "", unit);
         return -1;
     }
     return 0;

@@ -1,0 +1,80 @@
+/* The scenario's "tissues" section: every mistake is named by its JSON path, a tissue that
+ * cannot be built is named at compile time, and its runtime parameters are range-checked. */
+#include "scene.h"
+
+#include <string.h>
+
+static int contains(const char *hay, const char *needle) { return strstr(hay, needle) != NULL; }
+
+static char err[8192];
+
+#define BALL "{\"name\": \"ball\", \"mass_kg\": 1, \"position_m\": [0, 0.05, 0], \"shape\": {\"type\": \"sphere\", \"size_m\": [0.02, 0, 0]}}"
+#define BOX "\"box\": {\"lo_m\": [-0.03, 0, -0.03], \"hi_m\": [0.03, 0.02, 0.03], \"cells\": [3, 2, 3]}"
+
+static pt_spec *parse(const char *json) { return pt_spec_parse(json, strlen(json), err, sizeof err); }
+
+static void section_errors_name_their_paths(void)
+{
+    CHECK(parse("{\"bodies\": [" BALL "], \"tissues\": {\"name\": \"x\"}}") == NULL);
+    CHECK_MSG(contains(err, "tissues: expected a list of at most 8 tissues"), "%s", err);
+    CHECK(parse("{\"bodies\": [" BALL "], \"tissues\": [{\"name\": \"pf\", " BOX ", \"friction\": -1,"
+                " \"contact_bodies\": [\"ball\", \"nobody\", 3], \"mesh\": \"missing.msh\"},"
+                " {\"name\": \"pf\", " BOX ", \"stiffness\": 1}]}") == NULL);
+    CHECK_MSG(contains(err, "tissues[0].friction: -1 is outside the allowed range 0 to 10"), "%s", err);
+    CHECK_MSG(contains(err, "tissues[0].contact_bodies[1]: 'nobody' is not a body of this scenario"), "%s", err);
+    CHECK_MSG(contains(err, "tissues[0].contact_bodies[2]: expected a body name"), "%s", err);
+    CHECK_MSG(contains(err, "tissues[0].mesh: give exactly one of"), "%s", err);
+    CHECK_MSG(contains(err, "tissues[0].mesh: cannot read"), "%s", err);
+    CHECK_MSG(contains(err, "tissues[1].name: 'pf' names an earlier tissue too"), "%s", err);
+    CHECK_MSG(contains(err, "tissues[1].stiffness: unknown field"), "%s", err);
+}
+
+static void build_errors_name_the_tissue(void)
+{
+    /* a fixed body cannot be pushed by the tissue */
+    pt_spec *s = parse("{\"bodies\": [" BALL ", {\"name\": \"wall\", \"mass_kg\": 1, \"fixed\": true,"
+                       " \"shape\": {\"type\": \"box\", \"size_m\": [0.1, 0.1, 0.1]}}],"
+                       " \"tissues\": [{\"name\": \"pf\", " BOX ", \"contact_bodies\": [\"wall\"]}]}");
+    CHECK_MSG(s != NULL, "%s", err);
+    if (!s) return;
+    CHECK(pt_compile(s, err, sizeof err) == NULL);
+    CHECK_MSG(contains(err, "tissue 'pf': contact body 'wall' must move and have a shape"), "%s", err);
+    pt_spec_free(s);
+}
+
+static void runtime_parameters_and_info(void)
+{
+    pt_model *m = scene_compile("{\"bodies\": [" BALL "], \"tissues\": [{\"name\": \"pf\", " BOX
+                                ", \"shear_pa\": 50000, \"fix_plane\": {\"normal\": [0, 1, 0], \"offset_m\": 0}}]}");
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    CHECK_EQ_INT(pt_tissue_count(m), 1);
+    CHECK_EQ_INT(pt_tissue_index(m, "pf"), 0);
+    CHECK_EQ_INT(pt_tissue_index(m, "cervix"), -1);
+    pt_tissue_info ti;
+    CHECK_EQ_INT(pt_tissue_get(m, 0, &ti), PT_OK);
+    CHECK_EQ_INT(pt_tissue_get(m, 1, &ti), PT_ERANGE);
+    pt_tissue_get(m, 0, &ti);
+    CHECK_EQ_INT(ti.nnode, 4 * 3 * 4);
+    CHECK_EQ_INT(ti.nelem, 3 * 2 * 3 * 5);
+    CHECK_EQ_INT(ti.nfixed, 16);      /* the bottom layer of 4 x 4 nodes */
+    CHECK_EQ_INT(ti.ntri, 2 * 2 * (9 + 6 + 6)); /* six faces of the box, two triangles a cell face */
+    CHECK_NEAR(pt_param_get(m, d, pt_param_find(m, "pf.shear_pa")), 50000, 0);
+    char e2[256];
+    CHECK_EQ_INT(pt_param_set(m, d, "pf.bulk_pa", 1e9, e2, sizeof e2), PT_ERANGE);
+    CHECK_EQ_INT(pt_param_set(m, d, "pf.friction", 0.4, e2, sizeof e2), PT_OK);
+    CHECK_EQ_INT(pt_param_set(m, d, "pf.damping_per_s", -1, e2, sizeof e2), PT_ERANGE);
+    int elem = 0;
+    CHECK_NEAR(pt_tissue_max_stretch(m, d, 0, &elem), 1.0, 1e-12);
+    CHECK(elem >= 0);
+    /* a prescribed uniform stretch of 1.2 along x is reported as such */
+    double *u = d->tissue_u;
+    for (int n = 0; n < ti.nnode; n++) u[3 * n] = 0.2 * ti.x0[3 * n];
+    CHECK_NEAR(pt_tissue_max_stretch(m, d, 0, NULL), 1.2, 1e-9);
+    CHECK(pt_tissue_displacement(m, d, 1) == NULL);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
+CHECK_MAIN("tissue_spec", CASE(section_errors_name_their_paths), CASE(build_errors_name_the_tissue),
+           CASE(runtime_parameters_and_info))
