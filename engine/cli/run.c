@@ -6,6 +6,7 @@
 #include "partus/partus.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -68,6 +69,11 @@ static void csv_header(FILE *f, const pt_model *m)
                    "neck_torque_bend_nm,neck_torque_twist_nm,neck_torque_lateral_nm,"
                    "neck_force_x_n,neck_force_y_n,neck_force_z_n,neck_stretch_m");
     if (m->has_labour) fprintf(f, ",leading_point_y_m,station_cm,rotation_deg,expulsion_force_n");
+    for (int i = 0; i < pt_tissue_count(m); i++) {
+        pt_tissue_info ti;
+        pt_tissue_get(m, i, &ti);
+        fprintf(f, ",%1$s_force_n,%1$s_max_stretch", ti.name);
+    }
     fprintf(f, ",kinetic_energy_j\n");
 }
 
@@ -88,6 +94,12 @@ static int csv_row(FILE *f, const pt_model *m, const pt_data *d, plot_series *pl
                 x.neck_axial / PT_DEG, x.neck_lateral / PT_DEG, x.neck_torque[0], x.neck_torque[1],
                 x.neck_torque[2], x.neck_force[0], x.neck_force[1], x.neck_force[2], x.neck_stretch);
     if (m->has_labour) fprintf(f, ",%.9g,%.6g,%.6g,%.6g", l.leading_y, l.station_cm, l.rotation_deg, l.expulsion_n);
+    for (int i = 0; i < pt_tissue_count(m); i++) {
+        pt_tissue_status st;
+        pt_tissue_status_get(m, d, i, &st);
+        fprintf(f, ",%.6g,%.6g", sqrt(st.force[0] * st.force[0] + st.force[1] * st.force[1] + st.force[2] * st.force[2]),
+                pt_tissue_max_stretch(m, d, i, NULL));
+    }
     fprintf(f, ",%.9g\n", x.kinetic_energy);
     return plot_append(plot, d->time, 100.0 * l.leading_y, l.rotation_deg, x.neck_flexion / PT_DEG,
                        x.neck_lateral / PT_DEG, l.expulsion_n);

@@ -53,6 +53,27 @@ touch "$tmp/file"
 out=$("$partus" run assets/scenarios/neck-bench.json --duration 0.1 --out "$tmp/file/sub" 2>&1); rc=$?
 if [ $rc -ne 0 ] && [[ $out == *"cannot write"* ]]; then pass run_unwritable_out; else fail run_unwritable_out "rc=$rc $out"; fi
 
+# run: a scene with a soft tissue reports it in the summary and the metrics
+cat >"$tmp/tissue.json" <<'JSON'
+{"name": "ball-on-block", "time_step_s": 0.001, "duration_s": 1, "gravity": true,
+ "bodies": [{"name": "ball", "mass_kg": 1, "linear_damping_ns_per_m": 40, "position_m": [0, 0.07, 0],
+             "shape": {"type": "sphere", "size_m": [0.03, 0, 0]}}],
+ "tissues": [{"name": "block", "box": {"lo_m": [-0.06, 0, -0.06], "hi_m": [0.06, 0.04, 0.06], "cells": [8, 3, 8]},
+              "damping_per_s": 60, "target_dt_s": 0.001, "fix_plane": {"normal": [0, 1, 0], "offset_m": 0}}]}
+JSON
+out=$("$partus" run "$tmp/tissue.json" --out "$tmp/tissue" 2>&1); rc=$?
+header=$(head -1 "$tmp/tissue/metrics.csv" 2>/dev/null)
+if [ $rc -eq 0 ] && [[ $header == *block_force_n,block_max_stretch* ]] \
+   && /usr/bin/python3 -c "
+import csv, json, sys
+t = json.load(open('$tmp/tissue/summary.json'))['tissues'][0]
+rows = list(csv.DictReader(open('$tmp/tissue/metrics.csv')))
+last = rows[-1]
+ok = (t['name'] == 'block' and t['elements'] == 8 * 3 * 8 * 5 and t['mass_scale'] > 1 and t['rollbacks'] == 0
+      and 1.0 < t['max_stretch'] < 1.5 and abs(float(last['block_force_n']) - 9.81) < 0.2)
+sys.exit(0 if ok else 1)"; then
+  pass run_reports_tissues; else fail run_reports_tissues "rc=$rc $out $(cat "$tmp/tissue/summary.json" 2>/dev/null)"; fi
+
 # the same run twice gives the same state hash (deterministic)
 "$partus" run assets/scenarios/neck-bench.json --duration 2 --out "$tmp/a" >/dev/null
 "$partus" run assets/scenarios/neck-bench.json --duration 2 --out "$tmp/b" >/dev/null
