@@ -3,6 +3,7 @@
 #include "conn.h"
 #include "record.h"
 #include "stats.h"
+#include "view.h"
 
 #include <dirent.h>
 #include <stdio.h>
@@ -200,6 +201,7 @@ static ptp_err op_record(pd_conn *c, ptp_request *r, int start, char *err, size_
         char *ev = s->net_scene ? ptp_event("scene", s->id, s->net_time, json_loads(s->net_scene, 0, NULL)) : NULL;
         if (ev) pd_record_put(s->rec, PD_REC_PUSH, pd_now(), ev, strlen(ev));
         free(ev);
+        if (s->view) pd_record_put(s->rec, PD_REC_PUSH, pd_now(), s->view, strlen(s->view));
         reply(c, r->id, PTP_OK, NULL, json_pack("{s:I,s:s}", "session", (json_int_t)s->id, "file", s->rec->path));
         return PTP_OK;
     }
@@ -212,6 +214,21 @@ static ptp_err op_record(pd_conn *c, ptp_request *r, int start, char *err, size_
     pd_record_close(s->rec);
     s->rec = NULL;
     reply(c, r->id, PTP_OK, NULL, res);
+    return PTP_OK;
+}
+
+static ptp_err op_set_view(pd_conn *c, ptp_request *r, char *err, size_t errsz)
+{
+    ptp_err rc;
+    json_t *view = NULL;
+    pd_session *s = target(c, r->args, &rc, err, errsz);
+    if (!s) return rc;
+    if (s->net_state == PD_REPLAY) {
+        snprintf(err, errsz, "session %u replays a recording and is read-only", s->id);
+        return PTP_ERR_CONFLICT;
+    }
+    if ((rc = pd_view_set(s, r->args, &view, err, errsz)) != PTP_OK) return rc;
+    reply(c, r->id, PTP_OK, NULL, view);
     return PTP_OK;
 }
 
@@ -270,6 +287,7 @@ static ptp_err dispatch(pd_conn *c, ptp_request *r, char *err, size_t errsz)
     if (strcmp(op, "load_scenario") == 0) return op_load(c, r, err, errsz);
     if (strcmp(op, "record_start") == 0) return op_record(c, r, 1, err, errsz);
     if (strcmp(op, "record_stop") == 0) return op_record(c, r, 0, err, errsz);
+    if (strcmp(op, "set_view") == 0) return op_set_view(c, r, err, errsz);
     if (strcmp(op, "close_session") == 0) {
         static const char *const allowed[] = {"session", NULL};
         if ((rc = ptp_args_only(r->args, allowed, err, errsz)) != PTP_OK) return rc;

@@ -32,6 +32,7 @@ struct pd_conn {
     int fields;
     double rate_hz, last_frame_t;
     uint64_t scene_version;
+    int view_after_frame;     /* the session's view goes out once the frame being sent is complete */
     /* closing */
     int closing;
     int close_code;

@@ -88,6 +88,7 @@ typedef struct pd_session {
     uint64_t latest_seq[4];
     int nviewers;
     struct pd_record *rec;
+    char *view;               /* the latest "view" event text (set_view), NULL until one is set */
     int reaped;               /* to be removed after this service pass */
 } pd_session;
 

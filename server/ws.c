@@ -113,6 +113,18 @@ void pd_conn_subscribe(pd_conn *c, pd_session *s, int fields, double rate_hz)
         pd_conn_send_text(c, scene_event(s));
         offer_frame(c, frame_for(s, fields));
     }
+    if (s->view) {
+        /* the instructor's latest view follows the keyframe just offered (after a half-written
+         * older frame, if any); without a frame to wait for it goes at once */
+        if (c->pending) c->view_after_frame = c->cur ? 2 : 1;
+        else pd_conn_send(c, pd_msg_new(c->id, s->view, strlen(s->view)));
+    }
+}
+
+static void send_view(pd_conn *c)
+{
+    pd_session *s = pd_find_session(c->session);
+    if (s && s->view) pd_conn_send(c, pd_msg_new(c->id, s->view, strlen(s->view)));
 }
 
 /* Replies and events out of a session; frames when its slot holds a newer state. */
@@ -264,6 +276,7 @@ static int write_next(pd_conn *c)
             pd_frame_unref(c->cur);
             c->cur = NULL;
             atomic_fetch_add(&pd_stat.frames_sent, 1);
+            if (c->view_after_frame && --c->view_after_frame == 0) send_view(c);
         }
     }
     if (c->q.head || c->cur || c->pending || c->closing) lws_callback_on_writable(c->wsi);

@@ -29,6 +29,7 @@ static const ptp_op_info ops[] = {
     {"record_start", CONTROL, 1},
     {"record_stop", CONTROL, 1},
     {"assessment_record", CONTROL, 1},
+    {"set_view", PTP_ROLE_INSTRUCTOR, 1},
 };
 
 const ptp_op_info *ptp_op_find(const char *name)

@@ -21,13 +21,14 @@ ARGS = {
     "apply_force": {"body": "head", "point": [0, 0.15, 0], "force": [1, 0, 0], "duration": 0.5},
     "snapshot": {}, "restore": {"snapshot": 0}, "record_start": {}, "record_stop": {},
     "assessment_record": {"position": "role test"}, "close_session": {"session": 99},
+    "set_view": {"position_m": [0.8, 0.1, 0], "target_m": [0, 0.1, 0], "up": [0, 1, 0], "fov_deg": 35},
 }
 CONTROL = {"load_scenario", "close_session", "start", "pause", "resume", "step", "reset", "set_param",
-           "apply_force", "snapshot", "restore", "record_start", "record_stop", "assessment_record"}
+           "apply_force", "snapshot", "restore", "record_start", "record_stop", "assessment_record", "set_view"}
 ALLOWED = {
     "viewer": set(ARGS) - CONTROL,
     "instructor": set(ARGS),
-    "script": set(ARGS),
+    "script": set(ARGS) - {"set_view"},
     "bridge": (set(ARGS) - CONTROL) | {"apply_force"},
 }
 

@@ -170,9 +170,11 @@ static void viewers_can_change_nothing(void)
     CHECK(n >= 19);
     static const char *const required[] = {"hello", "list_scenarios", "load_scenario", "start", "pause",
         "resume", "step", "reset", "set_param", "get_state", "get_metrics", "subscribe", "apply_force",
-        "snapshot", "restore", "record_start", "record_stop"};
+        "snapshot", "restore", "record_start", "record_stop", "set_view"};
     for (size_t i = 0; i < sizeof required / sizeof required[0]; i++)
         CHECK_MSG(ptp_op_find(required[i]), "op %s missing", required[i]);
+    /* the camera students follow is a person's: no script or bridge may move it */
+    CHECK_EQ_INT((int)ptp_op_find("set_view")->roles, PTP_ROLE_INSTRUCTOR);
     CHECK_EQ_INT(ptp_role_parse("viewer"), PTP_ROLE_VIEWER);
     CHECK_EQ_INT(ptp_role_parse("script"), PTP_ROLE_SCRIPT);
     CHECK_EQ_INT(ptp_role_parse("root"), 0);
