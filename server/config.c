@@ -42,27 +42,45 @@ static int str(json_t *o, const char *key, char *dst, size_t n, char *err, size_
     return 0;
 }
 
-static int num(json_t *o, const char *key, double min, double max, double *dst, char *err, size_t errsz)
+/* Keys of o (the section named by prefix: "" or "limits.") must be in the NULL-terminated list. */
+static int known_keys(json_t *o, const char *prefix, const char *const *known, char *err, size_t errsz)
+{
+    const char *key;
+    json_t *v;
+    json_object_foreach(o, key, v) {
+        const char *const *k = known;
+        while (*k && strcmp(*k, key) != 0) k++;
+        if (!*k) {
+            snprintf(err, errsz, "config: %s%.64s: unknown key", prefix, key);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static int num(json_t *o, const char *prefix, const char *key, double min, double max, double *dst, char *err,
+               size_t errsz)
 {
     json_t *v = json_object_get(o, key);
     if (!v) return 0;
     if (!json_is_number(v) || !(json_number_value(v) >= min && json_number_value(v) <= max)) {
-        snprintf(err, errsz, "config: \"%s\" must be a number in [%g, %g]", key, min, max);
+        snprintf(err, errsz, "config: \"%s%s\" must be a number in [%g, %g]", prefix, key, min, max);
         return -1;
     }
     *dst = json_number_value(v);
     return 0;
 }
 
-static int integer(json_t *o, const char *key, double min, double max, int *dst, char *err, size_t errsz)
+static int integer(json_t *o, const char *prefix, const char *key, double min, double max, int *dst, char *err,
+                   size_t errsz)
 {
     double d = *dst;
     json_t *v = json_object_get(o, key);
     if (v && !json_is_integer(v)) {
-        snprintf(err, errsz, "config: \"%s\" must be an integer", key);
+        snprintf(err, errsz, "config: \"%s%s\" must be an integer", prefix, key);
         return -1;
     }
-    if (num(o, key, min, max, &d, err, errsz) < 0) return -1;
+    if (num(o, prefix, key, min, max, &d, err, errsz) < 0) return -1;
     *dst = (int)d;
     return 0;
 }
@@ -106,29 +124,30 @@ int pd_config_load(pd_config *c, const char *path, char *err, size_t errsz)
         "max_connections", "max_sessions", "slow_viewer_frames", "max_queued_messages", "socket_send_buffer", NULL};
     json_t *limits = json_object_get(o, "limits");
     int rc = -1;
-    if (ptp_args_only(o, known, err, errsz) != PTP_OK) goto done;
-    if (limits && (!json_is_object(limits) || ptp_args_only(limits, known_limits, err, errsz) != PTP_OK)) {
-        if (!json_is_object(limits)) snprintf(err, errsz, "config: \"limits\" must be an object");
+    if (known_keys(o, "", known, err, errsz) < 0) goto done;
+    if (limits && !json_is_object(limits)) {
+        snprintf(err, errsz, "config: \"limits\" must be an object");
         goto done;
     }
+    if (limits && known_keys(limits, "limits.", known_limits, err, errsz) < 0) goto done;
     double mmb = (double)c->max_message_bytes;
     json_t *anon = json_object_get(o, "anonymous_role");
-    if (integer(o, "port", 0, 65535, &c->port, err, errsz) || str(o, "bind", c->bind, sizeof c->bind, err, errsz) ||
+    if (integer(o, "", "port", 0, 65535, &c->port, err, errsz) || str(o, "bind", c->bind, sizeof c->bind, err, errsz) ||
         str(o, "web_root", c->web_root, sizeof c->web_root, err, errsz) ||
         str(o, "scenario_dir", c->scenario_dir, sizeof c->scenario_dir, err, errsz) ||
         str(o, "state_dir", c->state_dir, sizeof c->state_dir, err, errsz) ||
         str(o, "record_dir", c->record_dir, sizeof c->record_dir, err, errsz) ||
-        num(o, "checkpoint_s", 0, 86400, &c->checkpoint_s, err, errsz) ||
-        num(o, "frame_rate_hz", 1, 240, &c->frame_rate_hz, err, errsz) ||
-        integer(o, "zlib_level", 0, 9, &c->zlib_level, err, errsz) ||
-        num(limits, "max_message_bytes", 1024, 16 << 20, &mmb, err, errsz) ||
-        num(limits, "commands_per_s", 0.1, 1e6, &c->commands_per_s, err, errsz) ||
-        num(limits, "commands_burst", 1, 1e6, &c->commands_burst, err, errsz) ||
-        integer(limits, "max_connections", 1, 100000, &c->max_connections, err, errsz) ||
-        integer(limits, "max_sessions", 1, 1024, &c->max_sessions, err, errsz) ||
-        integer(limits, "slow_viewer_frames", 1, 1000000, &c->slow_viewer_frames, err, errsz) ||
-        integer(limits, "max_queued_messages", 1, 1000000, &c->max_queued_messages, err, errsz) ||
-        integer(limits, "socket_send_buffer", 4096, 64 << 20, &c->socket_send_buffer, err, errsz) ||
+        num(o, "", "checkpoint_s", 0, 86400, &c->checkpoint_s, err, errsz) ||
+        num(o, "", "frame_rate_hz", 1, 240, &c->frame_rate_hz, err, errsz) ||
+        integer(o, "", "zlib_level", 0, 9, &c->zlib_level, err, errsz) ||
+        num(limits, "limits.", "max_message_bytes", 1024, 16 << 20, &mmb, err, errsz) ||
+        num(limits, "limits.", "commands_per_s", 0.1, 1e6, &c->commands_per_s, err, errsz) ||
+        num(limits, "limits.", "commands_burst", 1, 1e6, &c->commands_burst, err, errsz) ||
+        integer(limits, "limits.", "max_connections", 1, 100000, &c->max_connections, err, errsz) ||
+        integer(limits, "limits.", "max_sessions", 1, 1024, &c->max_sessions, err, errsz) ||
+        integer(limits, "limits.", "slow_viewer_frames", 1, 1000000, &c->slow_viewer_frames, err, errsz) ||
+        integer(limits, "limits.", "max_queued_messages", 1, 1000000, &c->max_queued_messages, err, errsz) ||
+        integer(limits, "limits.", "socket_send_buffer", 4096, 64 << 20, &c->socket_send_buffer, err, errsz) ||
         tokens(c, json_object_get(o, "tokens"), err, errsz) ||
         pd_haptic_config_parse(&c->haptic, json_object_get(o, "haptic"), err, errsz))
         goto done;

@@ -42,7 +42,7 @@ int pd_haptic_config_parse(pd_haptic_config *h, const void *json_object, char *e
         int ok = 0;
         for (int i = 0; known[i]; i++) ok |= strcmp(key, known[i]) == 0;
         if (!ok) {
-            snprintf(err, errsz, "config: unknown key \"haptic.%s\"", key);
+            snprintf(err, errsz, "config: haptic.%s: unknown key", key);
             return -1;
         }
     }

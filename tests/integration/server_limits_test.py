@@ -122,8 +122,13 @@ async def connection_limit():
 
 
 async def bad_config_is_refused():
-    for cfg, word in (({"port": "eighty"}, "port"), ({"tokens": [{"token": "short", "role": "viewer"}]}, "tokens"),
-                      ({"limits": {"max_connections": 0}}, "max_connections"), ({"colour": 1}, "colour")):
+    """The message names the file, then the key with its section, then what is wrong."""
+    for cfg, word in (({"port": "eighty"}, '"port" must be an integer'),
+                      ({"tokens": [{"token": "short", "role": "viewer"}]}, "tokens[0]"),
+                      ({"limits": {"max_connections": 0}}, '"limits.max_connections" must be'),
+                      ({"limits": {"commands_per_s": "fast"}}, '"limits.commands_per_s" must be a number'),
+                      ({"limits": {"foo": 1}}, "limits.foo: unknown key"), ({"limits": 5}, '"limits" must be an object'),
+                      ({"colour": 1}, "colour: unknown key")):
         d = Daemon(config=cfg)
         try:
             d.start()
@@ -133,6 +138,7 @@ async def bad_config_is_refused():
         rc = d.proc.wait(10)
         log = open(d.log.name).read()
         assert rc == 2 and word in log and d.config_path in log, (rc, log)
+        assert log.index(d.config_path) < log.index(word) and "unknown argument" not in log, log
 
 
 run_cases("server_limits", [malformed_json_and_envelopes, oversized_message_closes_1009,
