@@ -1,5 +1,6 @@
 // The Partus viewer: connects with the token from the URL, follows one session (?session=N or
-// the first), draws its scene and plots, and gives instructors the control panel.
+// the first), draws its scene and plots, and gives instructors the control panel. An
+// instructor's camera is shared with the session (set_view); students may follow it.
 import 'uplot/dist/uPlot.min.css';
 import './style.css';
 import { Connection, ServerError } from './connection.js';
@@ -15,6 +16,7 @@ const PLOT_INTERVAL_MS = 200;
 const SLOW_FRAMES_HZ = 10;
 const LOW_FPS = 24;
 const MIN_RATE_HZ = 5;
+const VIEW_SEND_MS = 100; // an instructor's camera goes out at most ten times a second
 
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
@@ -26,7 +28,11 @@ const state = {
   role: null, session: params.get('session') ? Number(params.get('session')) : null,
   scene: null, running: false, frames: 0, lastSeq: 0, simTime: 0,
   frameTimes: [], frameHz: 0, fps: 0, errors: [], startRotation: null, lowDetail: false, rateHz: 0, labour: false,
+  replay: false, sharesView: false,
 };
+// Students' "follow instructor camera": on by default for a role that cannot set the view itself.
+const follow = { on: false, defaulted: false, view: null, received: 0 };
+const followBox = document.querySelector('#follow-view input');
 const series = new Series();
 const view = new SceneView($('view'), $('legend'), (e) => notify(e));
 const plots = new Plots($('plots'));
@@ -85,8 +91,12 @@ async function resync() {
   const chosen = sessions.find((s) => s.session === state.session) || sessions[0];
   state.session = chosen.session;
   state.running = chosen.running;
+  state.replay = chosen.state === 'replay';
   state.rateHz = 0;
   await conn.request('subscribe', { session: state.session });
+  // the server may be a new one, or the session another: it gets this camera again
+  viewSent = null;
+  shareView();
   $('session').textContent = `session ${state.session}: ${chosen.scenario}`;
   if (panel) panel.setRunning(state.running);
 }
@@ -115,6 +125,36 @@ function setRole(role, ops) {
     });
   }
   $('panel').hidden = !controls;
+  state.sharesView = ops.includes('set_view');
+  $('follow-view').hidden = state.sharesView;
+  if (!state.sharesView && !follow.defaulted) {
+    follow.defaulted = true;
+    setFollow(true);
+  }
+}
+
+// Sends this page's camera when it changed, at most every VIEW_SEND_MS; a change within that
+// time goes out when it is over, so the last position always arrives.
+let viewSent = null, viewSentAt = -Infinity, viewTimer = 0;
+function shareView() {
+  if (!state.sharesView || state.replay || state.session === null || !conn.connected) return;
+  const v = view.cameraView();
+  if (viewSent && JSON.stringify(v) === JSON.stringify(viewSent)) return;
+  const wait = viewSentAt + VIEW_SEND_MS - performance.now();
+  if (wait > 0) {
+    if (!viewTimer) viewTimer = setTimeout(() => { viewTimer = 0; shareView(); }, wait);
+    return;
+  }
+  viewSent = v;
+  viewSentAt = performance.now();
+  conn.request('set_view', { session: state.session, ...v }).catch((e) => { viewSent = null; notify(e); });
+}
+
+function setFollow(on) {
+  follow.on = on;
+  followBox.checked = on;
+  if (on && follow.view) view.guideTo(follow.view);
+  if (!on) view.stopGuide();
 }
 
 // Commands from the panel: the outcome is shown in words; resolves to the result, or to null
@@ -130,7 +170,14 @@ function onEvent(msg) {
   if (msg.event === 'session_closed') {
     notify(`session ${state.session} was closed`);
     state.session = null;
+    follow.view = null;
     resync().catch(notify);
+    return;
+  }
+  if (msg.event === 'view') {
+    follow.view = msg.data;
+    follow.received++;
+    if (follow.on) view.guideTo(msg.data);
     return;
   }
   if (msg.event === 'warning') { notify(`engine warning: ${msg.data.message || 'a step was rolled back'}`); return; }
@@ -270,7 +317,11 @@ $('csv').onclick = () => {
   setTimeout(() => URL.revokeObjectURL(url), 1000);
 };
 $('png').onclick = () => { applyLatest(); download(`partus-session${state.session}-t${state.simTime.toFixed(2)}.png`, view.png()); };
-for (const b of document.querySelectorAll('[data-preset]')) b.onclick = () => view.setPreset(b.dataset.preset);
+// A student's own camera move (a preset, a drag, the wheel) ends following the instructor.
+for (const b of document.querySelectorAll('[data-preset]')) b.onclick = () => { if (follow.on) setFollow(false); view.setPreset(b.dataset.preset); };
+view.onUserCamera = () => { if (follow.on) setFollow(false); };
+view.onCameraChange = shareView;
+followBox.onchange = () => setFollow(followBox.checked);
 for (const c of document.querySelectorAll('[data-show]')) c.onchange = () => view.setShown(c.dataset.show, c.checked);
 
 // Read-only status for scripts and tests driving the page.
@@ -281,7 +332,9 @@ window.partus = {
              fps: state.fps, frameHz: state.frameHz, frameBytes: conn.lastFrameBytes, samples: series.length,
              plotPoints: Object.fromEntries([...plots.plots.keys()].map((k) => [k, plots.points(k)])),
              bodies: view.bodies.map((b) => b.name), metrics: metricNames, errors: state.errors.slice(),
-             movements: timeline.lit(), renders: view.renders, pixelRatio: view.pixelRatio };
+             movements: timeline.lit(), renders: view.renders, pixelRatio: view.pixelRatio,
+             camera: view.cameraView(), followInstructor: follow.on, viewsReceived: follow.received,
+             instructorView: follow.view };
   },
   pixelStats: () => { applyLatest(); return view.pixelStats(); },
   csv: () => series.csv(),

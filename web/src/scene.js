@@ -12,6 +12,7 @@ const PRESETS = {
   top: { dir: [0, 1, 0], up: [0, 0, 1] },
 };
 const CONTACT_GLOW_N = 50; // contact force at which a body glows fully red
+const GLIDE_MS = 300; // a camera that follows the instructor's glides to each new view in this time
 
 export class SceneView {
   constructor(canvas, legend, onError) {
@@ -25,7 +26,13 @@ export class SceneView {
     this.scene = new THREE.Scene();
     this.camera = new THREE.PerspectiveCamera(35, 1, 0.005, 20);
     this.controls = new OrbitControls(this.camera, canvas);
-    this.controls.addEventListener('change', () => { this.dirty = true; });
+    // Hooks: the camera moved by this page's own means (orbit, preset, framing, following a
+    // body); the user took hold of the camera (drag or wheel).
+    this.onCameraChange = () => {};
+    this.onUserCamera = () => {};
+    this.controls.addEventListener('change', () => { this.dirty = true; this.onCameraChange(); });
+    this.controls.addEventListener('end', () => this.onCameraChange());
+    this.controls.addEventListener('start', () => this.onUserCamera());
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x445566, 1.6));
     const key = new THREE.DirectionalLight(0xffffff, 1.8);
     key.position.set(0.6, 1.0, 0.9);
@@ -39,6 +46,8 @@ export class SceneView {
     this.tissues = new Map();
     this.show = { bones: true, tissues: true, fetus: true };
     this.follow = null;
+    this.guide = null; // the instructor's view the camera follows, or null
+    this.glide = null;
     this.dirty = true;
     this.renders = 0;
     this.legendMax = 0;
@@ -131,7 +140,7 @@ export class SceneView {
     const box = new THREE.Box3().setFromObject(this.root);
     this.radius = box.isEmpty() ? 0.2 : Math.max(0.08, box.getBoundingSphere(new THREE.Sphere()).radius);
     this.centre = box.isEmpty() ? new THREE.Vector3() : box.getCenter(new THREE.Vector3());
-    if (this.preset && !this.follow) this.setPreset(this.preset);
+    if (this.preset && !this.follow && !this.guide) this.setPreset(this.preset);
   }
 
   setPreset(name) {
@@ -150,6 +159,7 @@ export class SceneView {
     this.controls.target.copy(c);
     this.controls.update();
     this.dirty = true;
+    this.onCameraChange();
   }
 
   // Keeps the camera's offset from the followed body while the user may still orbit.
@@ -160,9 +170,62 @@ export class SceneView {
     this.controls.target.copy(target);
     this.camera.position.copy(target).add(offset);
     this.controls.update();
+    this.onCameraChange();
+  }
+
+  // The camera as set_view and the view event carry it (pelvis frame, metres).
+  cameraView() {
+    return { position_m: this.camera.position.toArray(), target_m: this.controls.target.toArray(),
+             up: this.camera.up.toArray(), fov_deg: this.camera.fov };
+  }
+
+  // Follows a view from the server: the camera glides there from where it is, turning about the
+  // target, and ends on the view's own numbers. Body following and the framing of new scenes
+  // leave the camera alone until stopGuide().
+  guideTo(v) {
+    this.follow = null;
+    this.guide = v;
+    const c = this.camera, t = this.controls.target;
+    const from = { target: t.clone(), offset: c.position.clone().sub(t), up: c.up.clone().normalize(), fov: c.fov };
+    const to = { target: new THREE.Vector3(...v.target_m), up: new THREE.Vector3(...v.up).normalize(), fov: v.fov_deg };
+    to.offset = new THREE.Vector3(...v.position_m).sub(to.target);
+    const turn = new THREE.Quaternion().setFromUnitVectors(from.offset.clone().normalize(), to.offset.clone().normalize());
+    this.glide = { from, to, turn, t0: performance.now() };
+    this.dirty = true;
+  }
+
+  stopGuide() {
+    this.guide = null;
+    this.glide = null;
+  }
+
+  stepGlide(now) {
+    const { from, to, turn, t0 } = this.glide;
+    const a = Math.min(1, (now - t0) / GLIDE_MS);
+    const s = a * a * (3 - 2 * a);
+    const c = this.camera, t = this.controls.target;
+    if (a < 1) {
+      t.lerpVectors(from.target, to.target, s);
+      const len = from.offset.length() + s * (to.offset.length() - from.offset.length());
+      const dir = from.offset.clone().normalize().applyQuaternion(new THREE.Quaternion().slerp(turn, s));
+      c.position.copy(t).addScaledVector(dir, len);
+      c.up.lerpVectors(from.up, to.up, s);
+      c.fov = from.fov + s * (to.fov - from.fov);
+    } else {
+      const v = this.guide;
+      t.set(...v.target_m);
+      c.position.set(...v.position_m);
+      c.up.set(...v.up);
+      c.fov = v.fov_deg;
+      this.glide = null;
+    }
+    c.lookAt(t);
+    c.updateProjectionMatrix();
+    this.dirty = true;
   }
 
   render(force = false) {
+    if (this.glide) this.stepGlide(performance.now());
     if (!this.dirty && !force) return false;
     this.renderer.render(this.scene, this.camera);
     this.dirty = false;
