@@ -58,6 +58,7 @@ void pd_session_free(pd_session *s)
     free(s->net_pose);
     free(s->net_scene);
     free(s->view);
+    free(s->replay_view);
     json_decref(s->load_id);
     free(s->scene);
     free(s->resume_ckpt);

@@ -54,6 +54,7 @@ typedef struct pd_session {
     int slot_has_packed;
     char *scene;              /* scene description (JSON object text), replaced on model swap */
     uint64_t scene_version;
+    char *replay_view;        /* replay: the latest view event read from the file, taken by the net thread */
     int state;                /* enum pd_session_state */
     char error[2048];
     int running;

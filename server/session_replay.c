@@ -107,8 +107,14 @@ void *pd_session_replay_main(void *arg)
                 set_scene(s, data, len);
             } else {
                 pd_msg *m = pd_msg_new(0, (const char *)data, len);
+                /* the latest view is kept for those who subscribe later, as in a live session */
+                char *view = strstr((const char *)data, "\"event\":\"view\"") ? strndup((const char *)data, len) : NULL;
                 pthread_mutex_lock(&s->lock);
                 pd_msgq_push(&s->out, m);
+                if (view) {
+                    free(s->replay_view);
+                    s->replay_view = view;
+                }
                 pthread_mutex_unlock(&s->lock);
             }
             lws_cancel_service(pd.ctx);

@@ -160,6 +160,11 @@ static void service_session(pd_session *s)
             memcpy(s->net_metric, s->slot_metric, sizeof s->net_metric);
         }
     }
+    if (s->replay_view) {
+        free(s->view);
+        s->view = s->replay_view;
+        s->replay_view = NULL;
+    }
     if (s->scene_version != s->net_scene_version && s->scene) {
         free(s->net_scene);
         s->net_scene = strdup(s->scene);

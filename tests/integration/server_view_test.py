@@ -2,9 +2,10 @@
 """The instructor's camera (set_view) against a real partusd: the view an instructor sets reaches
 every subscriber as a "view" event with the same numbers, a late joiner gets the latest view after
 its scene and keyframe, other roles are refused, malformed views get errors naming the argument,
-and none of the refusals changes the stored view or stops the server."""
+none of the refusals changes the stored view or stops the server, and recordings replay the views."""
 import json
 import os
+import struct
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -15,6 +16,19 @@ VIEW_A = {"position_m": [0.1234567890123456, -0.31415926535897931, 0.84147098480
           "target_m": [0.0, 0.13600000000000001, -0.012345678901234568],
           "up": [0.0, 0.99999999999999989, 1.4901161193847656e-08], "fov_deg": 35.000000000000007}
 VIEW_B = {"position_m": [0.84, 0.11, 0.02], "target_m": [0.01, 0.12, 0.0], "up": [0, 0, 1], "fov_deg": 50}
+
+
+def records(path):
+    """(kind, bytes) of each record of a session recording (SPEC section 8)."""
+    with open(path, "rb") as f:
+        blob = f.read()
+    assert blob[:8] == b"PTREC1\n\0", blob[:8]
+    at, out = 8, []
+    while at < len(blob):
+        kind, length, _ = struct.unpack_from("<B3xId", blob, at)
+        out.append((kind, blob[at + 16: at + 16 + length]))
+        at += 16 + length
+    return out
 
 
 def views(client):
@@ -153,5 +167,43 @@ async def views_count_against_the_command_rate():
         await still_answers(d)
 
 
+async def views_are_recorded_and_replayed():
+    d = Daemon().start()
+    inst = await subscriber(d, "instructor")
+    await inst.ok("set_view", VIEW_A)
+    rec = await inst.ok("record_start")
+    await inst.wait_frames(10)
+    await inst.ok("set_view", VIEW_B)
+    await inst.wait_for(lambda: len(views(inst)) == 2, 10, "the second view")
+    await inst.wait_frames(10)
+    await inst.ok("record_stop")
+    await inst.close()
+    d.stop()
+
+    # the file: the scene and the view current when the recording started, later the one set during it
+    pushed = [json.loads(data) for kind, data in records(rec["file"]) if kind == 2]
+    kinds = [x["event"] for x in pushed]
+    assert kinds[:2] == ["scene", "view"] and kinds.count("view") == 2, kinds
+    assert [x["data"] for x in pushed if x["event"] == "view"] == [VIEW_A, VIEW_B]
+
+    # the replay pushes them as they come; a subscriber joining after one gets it as the latest
+    p = Daemon(args=["--replay", rec["file"]]).start()
+    v = await subscriber(p)
+    await v.wait_for(lambda: views(v) and views(v)[-1]["data"] == VIEW_B, 20, "the replayed second view")
+    assert [x["data"] for x in views(v)] in ([VIEW_A, VIEW_B], [VIEW_B]), views(v)
+    late = await subscriber(p)
+    await late.wait_for(lambda: views(late), 10, "the latest view of the replay")
+    assert [x["data"] for x in views(late)] == [VIEW_B], views(late)
+    await late.close()
+    i = await Client.connect(p.url(role="instructor"))
+    r = await i.call("set_view", VIEW_A)
+    assert not r["ok"] and r["error"]["code"] == "conflict" and "replays" in r["error"]["message"], r
+    await i.close()
+    await v.close()
+    await still_answers(p)
+    p.stop()
+
+
 run_cases("server_view", [view_reaches_every_subscriber, late_joiner_gets_the_latest_view, other_roles_are_refused,
-                          malformed_views_get_errors, views_count_against_the_command_rate])
+                          malformed_views_get_errors, views_count_against_the_command_rate,
+                          views_are_recorded_and_replayed])
