@@ -6,11 +6,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const tissue_keys[] = {"name", "mesh", "box", "density_kg_m3", "bulk_pa", "shear_pa",
+#include "anatomy_source.h"
+#include "partus/anatomy_tissue.h"
+
+static const char *const tissue_keys[] = {"name", "mesh", "box", "anatomy", "density_kg_m3", "bulk_pa", "shear_pa",
                                           "damping_per_s", "safety", "target_dt_s", "fix_plane", "fix_surface",
                                           "fix_distance_m", NULL};
 static const char *const box_keys[] = {"lo_m", "hi_m", "cells", "split", NULL};
 static const char *const plane_keys[] = {"normal", "offset_m", NULL};
+static const char *const anatomy_keys[] = {"kind", "pelvis", "resolution", "decimated", NULL};
 
 static void read_box(json_t *b, const char *path, spec_tissue *t, spec_errors *e)
 {
@@ -41,6 +45,27 @@ static void read_box(json_t *b, const char *path, spec_tissue *t, spec_errors *e
     }
 }
 
+static void read_anatomy(json_t *a, const char *path, spec_tissue *t, spec_errors *e)
+{
+    if (!spec_expect_object(a, path, e)) return;
+    spec_unknown_keys(a, path, anatomy_keys, e);
+    char kind[32], pelvis[32], res[16], p[300];
+    if (spec_string(a, "kind", path, "", 1, kind, sizeof kind, e) == 1) {
+        t->anatomy_kind = pt_tissue_kind_from_name(kind);
+        spec_path_key(p, sizeof p, path, "kind");
+        if (t->anatomy_kind < 0) spec_errorf(e, p, "'%s' is not a tissue; use pelvic_floor, sacrospinous or cervix", kind);
+    }
+    spec_string(a, "pelvis", path, "gynecoid", 0, pelvis, sizeof pelvis, e);
+    t->anatomy_pelvis = anat_source_from_name(pelvis);
+    spec_path_key(p, sizeof p, path, "pelvis");
+    if (t->anatomy_pelvis < 0) spec_errorf(e, p, "'%s' is not a pelvis; use %s", pelvis, anat_source_names());
+    spec_string(a, "resolution", path, "coarse", 0, res, sizeof res, e);
+    t->anatomy_full = strcmp(res, "full") == 0;
+    spec_path_key(p, sizeof p, path, "resolution");
+    if (!t->anatomy_full && strcmp(res, "coarse") != 0) spec_errorf(e, p, "'%s' is not a resolution; use coarse or full", res);
+    spec_bool(a, "decimated", path, 0, &t->anatomy_decimated, e);
+}
+
 void spec_read_tissue(json_t *o, const char *path, spec_tissue *t, spec_errors *e)
 {
     memset(t, 0, sizeof *t);
@@ -48,19 +73,24 @@ void spec_read_tissue(json_t *o, const char *path, spec_tissue *t, spec_errors *
     t->material = d.material;
     t->safety = d.safety;
     t->split = 5;
+    t->anatomy_kind = -1;
     if (!spec_expect_object(o, path, e)) return;
     spec_unknown_keys(o, path, tissue_keys, e);
     spec_string(o, "name", path, "tissue", 0, t->name, sizeof t->name, e);
-    json_t *box = json_object_get(o, "box");
+    json_t *box = json_object_get(o, "box"), *anat = json_object_get(o, "anatomy");
     int has_mesh = spec_string(o, "mesh", path, "", 0, t->mesh_file, sizeof t->mesh_file, e) == 1;
     char p[256];
-    if (has_mesh == !!box) {
+    if (has_mesh + !!box + !!anat != 1) {
         spec_path_key(p, sizeof p, path, "mesh");
-        spec_errorf(e, p, "give exactly one of \"mesh\" (a .msh, .inp or .vtk file) and \"box\"");
+        spec_errorf(e, p, "give exactly one of \"mesh\" (a .msh, .inp or .vtk file), \"box\" and \"anatomy\"");
     }
     if (box) {
         spec_path_key(p, sizeof p, path, "box");
         read_box(box, p, t, e);
+    }
+    if (anat) {
+        spec_path_key(p, sizeof p, path, "anatomy");
+        read_anatomy(anat, p, t, e);
     }
     spec_number(o, "density_kg_m3", path, "kg/m^3", 1, 1e5, d.material.density, 0, &t->material.density, e);
     spec_number(o, "bulk_pa", path, "Pa", 1, 1e11, d.material.bulk, 0, &t->material.bulk, e);
@@ -96,14 +126,26 @@ void spec_read_tissue(json_t *o, const char *path, spec_tissue *t, spec_errors *
     }
 }
 
+/* The mesh and the generator's attachment nodes of an anatomy entry. */
+static int anatomy_mesh(const spec_tissue *t, pt_tetmesh *mesh, int **fixed, int *nfixed, char *err, size_t errsz)
+{
+    pt_pelvis pv;
+    if (anat_source_build(t->anatomy_pelvis, t->anatomy_decimated, &pv, err, errsz) != 0) return -1;
+    int rc = pt_anatomy_tissue(&pv, t->anatomy_kind, t->anatomy_full, mesh, fixed, nfixed, err, errsz);
+    pt_anatomy_pelvis_free(&pv);
+    return rc;
+}
+
 int tissue_build(const spec_tissue *t, pt_tetmesh *mesh, pt_tled_model *m, char *err, size_t errsz)
 {
     char msg[400];
     memset(m, 0, sizeof *m);
-    int rc = t->mesh_file[0]
-                 ? pt_mesh_load_tet(t->mesh_file, mesh, msg, sizeof msg)
-                 : pt_mesh_box(mesh, t->box_lo, t->box_hi, t->cells[0], t->cells[1], t->cells[2], (ptt_split)t->split,
-                               msg, sizeof msg);
+    memset(mesh, 0, sizeof *mesh);
+    int *attached = NULL, nattached = 0, rc;
+    if (t->anatomy_kind >= 0) rc = anatomy_mesh(t, mesh, &attached, &nattached, msg, sizeof msg);
+    else if (t->mesh_file[0]) rc = pt_mesh_load_tet(t->mesh_file, mesh, msg, sizeof msg);
+    else rc = pt_mesh_box(mesh, t->box_lo, t->box_hi, t->cells[0], t->cells[1], t->cells[2], (ptt_split)t->split, msg,
+                          sizeof msg);
     if (rc != 0) {
         snprintf(err, errsz, "tissue '%s': %s", t->name, msg);
         return -1;
@@ -113,20 +155,22 @@ int tissue_build(const spec_tissue *t, pt_tetmesh *mesh, pt_tled_model *m, char 
     def.damping = t->damping;
     def.safety = t->safety;
     def.target_dt = t->target_dt;
-    int *fixed = malloc(((size_t)mesh->nnode + 1) * sizeof *fixed);
+    int *fixed = malloc(((size_t)mesh->nnode + (size_t)nattached + 1) * sizeof *fixed);
     pt_surfmesh surf = {0, 0, NULL, NULL};
     if (!fixed) {
         snprintf(err, errsz, "tissue '%s': out of memory", t->name);
         goto fail;
     }
+    /* A node both attached and below the plane is listed twice; holding it twice is harmless. */
+    for (int i = 0; i < nattached; i++) fixed[def.nfixed++] = attached[i];
     if (t->has_fix_plane) {
         for (int n = 0; n < mesh->nnode; n++) {
             const double *x = mesh->node + 3 * n;
             if (t->fix_normal[0] * x[0] + t->fix_normal[1] * x[1] + t->fix_normal[2] * x[2] <= t->fix_offset)
                 fixed[def.nfixed++] = n;
         }
-        def.fixed = fixed;
     }
+    def.fixed = fixed;
     if (t->fix_surface[0]) {
         if (pt_mesh_load_surface(t->fix_surface, &surf, msg, sizeof msg) != 0) {
             snprintf(err, errsz, "tissue '%s': %s", t->name, msg);
@@ -140,10 +184,12 @@ int tissue_build(const spec_tissue *t, pt_tetmesh *mesh, pt_tled_model *m, char 
         goto fail;
     }
     free(fixed);
+    free(attached);
     pt_surfmesh_free(&surf);
     return 0;
 fail:
     free(fixed);
+    free(attached);
     pt_surfmesh_free(&surf);
     pt_tetmesh_free(mesh);
     return -1;

@@ -1,11 +1,19 @@
 /* A soft tissue as a scenario describes it, and building its TLED model. The scenario's
  * "tissues" array holds objects like
- *   {"name": "pelvic_floor", "mesh": "assets/pf.msh"            (or "box": {...} below),
+ *   {"name": "pelvic_floor", "mesh": "assets/pf.msh"     (or "box" or "anatomy", below),
  *    "density_kg_m3": 1000, "bulk_pa": 1e6, "shear_pa": 66e3, "damping_per_s": 0,
  *    "safety": 0.9, "target_dt_s": 0,
  *    "fix_plane": {"normal": [0, 1, 0], "offset_m": 0},          nodes with n . x <= offset
  *    "fix_surface": "bone.stl", "fix_distance_m": 0.002}        nodes near a bone surface
- * with "box": {"lo_m": [x, y, z], "hi_m": [x, y, z], "cells": [nx, ny, nz], "split": 5 or 6}. */
+ * with exactly one of
+ *   "mesh": a .msh, .inp or .vtk file;
+ *   "box": {"lo_m": [x, y, z], "hi_m": [x, y, z], "cells": [nx, ny, nz], "split": 5 or 6};
+ *   "anatomy": {"kind": "pelvic_floor" | "sacrospinous" | "cervix",
+ *               "pelvis": "gynecoid" (default) | "android" | "anthropoid" | "platypelloid" | "vhf",
+ *               "resolution": "coarse" (default) | "full", "decimated": false}
+ *     generated around that pelvis in the pelvis frame (pt_anatomy_tissue; "vhf" is read from
+ *     the anatomy directory, its 12k-triangle parts when decimated); the generator's attachment
+ *     nodes are held fixed, besides any fix_plane and fix_surface nodes. */
 #ifndef PARTUS_SPEC_TISSUE_H
 #define PARTUS_SPEC_TISSUE_H
 
@@ -16,7 +24,11 @@
 
 typedef struct {
     char name[32];
-    char mesh_file[256];   /* "" when the mesh is the generated box */
+    char mesh_file[256];   /* "" when the mesh is generated */
+    int anatomy_kind;      /* ptt_tissue_kind, or -1 for a file or box */
+    int anatomy_pelvis;    /* a ptt_pelvis_type or ANAT_SOURCE_VHF */
+    int anatomy_full;      /* full resolution */
+    int anatomy_decimated; /* VHF from its decimated parts */
     double box_lo[3], box_hi[3]; /* m */
     int cells[3];
     int split;             /* 5 or 6 */
@@ -34,8 +46,8 @@ typedef struct {
 /* Reads one tissue object at path (e.g. "tissues[0]"); problems go to e, each naming its path. */
 void spec_read_tissue(json_t *o, const char *path, spec_tissue *t, spec_errors *e);
 
-/* Loads or generates the mesh and compiles the model (both owned by the caller afterwards).
- * Returns 0, or -1 with a message naming the tissue. */
+/* Loads or generates the mesh (building the pelvis an anatomy entry names) and compiles the
+ * model (both owned by the caller afterwards). Returns 0, or -1 with a message naming the tissue. */
 int tissue_build(const spec_tissue *t, pt_tetmesh *mesh, pt_tled_model *m, char *err, size_t errsz);
 
 #endif
