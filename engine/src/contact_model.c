@@ -1,7 +1,8 @@
-/* Compiles the contact section: loads or generates each mesh, scales and builds its tree,
- * turns body shapes into convex shapes, and pairs every colliding body with every mesh on
- * another body (unless both are fixed). */
+/* Compiles the contact section: loads or generates each mesh (building the pelvis a mesh entry
+ * names), scales and builds its tree, turns body shapes into convex shapes, and pairs every
+ * colliding body with every mesh on another body (unless both are fixed). */
 #include "contact_model.h"
+#include "anatomy_source.h"
 #include "partus/model.h"
 
 #include <stdio.h>
@@ -23,6 +24,36 @@ static int shape_to_convex(int shape, const double *size, pt_convex *out)
     return 0;
 }
 
+/* One bone of the pelvis a mesh entry names, or all four as one mesh, in the pelvis frame. */
+static int pelvis_mesh(const spec_contact_mesh *s, pt_trimesh *out, char *err, size_t errsz)
+{
+    pt_pelvis pv;
+    if (anat_source_build(s->pelvis_source, s->pelvis_decimated, &pv, err, errsz) != 0) return -1;
+    int lo = s->pelvis_bone == PT_CMESH_ALL_BONES ? 0 : s->pelvis_bone;
+    int hi = s->pelvis_bone == PT_CMESH_ALL_BONES ? PTT_PELVIS_NBONE : s->pelvis_bone + 1;
+    int nv = 0, nt = 0;
+    for (int b = lo; b < hi; b++) nv += pv.bone[b]->nvert, nt += pv.bone[b]->ntri;
+    double *v = malloc(sizeof(double) * 3 * (size_t)nv);
+    int *t = malloc(sizeof(int) * 3 * (size_t)nt), rc = -1;
+    if (v && t) {
+        nv = nt = 0;
+        for (int b = lo; b < hi; b++) {
+            const pt_trimesh *m = pv.bone[b];
+            memcpy(v + 3 * nv, m->vert, sizeof(double) * 3 * (size_t)m->nvert);
+            for (int i = 0; i < 3 * m->ntri; i++) t[3 * nt + i] = m->tri[i] + nv;
+            nv += m->nvert;
+            nt += m->ntri;
+        }
+        rc = ptu_trimesh_init(out, v, nv, t, nt, PT_TRIMESH_ACTIVE_EDGE_ANGLE, err, errsz);
+    } else {
+        snprintf(err, errsz, "out of memory");
+    }
+    free(v);
+    free(t);
+    pt_anatomy_pelvis_free(&pv);
+    return rc < 0 ? -1 : 0;
+}
+
 static int build_mesh(const spec_contact_mesh *s, pt_contact_mesh *cm, char *err, size_t errsz)
 {
     char inner[256] = "";
@@ -33,6 +64,7 @@ static int build_mesh(const spec_contact_mesh *s, pt_contact_mesh *cm, char *err
                                 s->funnel_n[1]);
         break;
     case PT_CMESH_GRID: rc = ptu_trimesh_grid(&cm->mesh, s->grid_n[0], s->grid_n[1], s->grid[0], s->grid[1]); break;
+    case PT_CMESH_PELVIS: rc = pelvis_mesh(s, &cm->mesh, inner, sizeof inner); break;
     default: rc = ptu_trimesh_load_obj(&cm->mesh, s->path, inner, sizeof inner); break;
     }
     if (rc < 0) {

@@ -1,6 +1,8 @@
-/* The scenario's contact section: response parameters, collision meshes on bodies (an OBJ file
- * or a procedural funnel or floor) and the bodies whose shapes collide with them. */
+/* The scenario's contact section: response parameters, collision meshes on bodies (an OBJ file,
+ * a procedural funnel or floor, or a bone of a named pelvis) and the bodies whose shapes collide
+ * with them. */
 #include "contact_spec.h"
+#include "anatomy_source.h"
 #include "spec_internal.h"
 
 #include <math.h>
@@ -14,7 +16,9 @@
 static const char *const contact_keys[] = {"stiffness_n_per_m", "damping_ns_per_m", "friction",
                                            "tangent_stiffness_n_per_m", "tangent_damping_ns_per_m",
                                            "meshes", "bodies", NULL};
-static const char *const mesh_keys[] = {"body", "obj", "funnel", "grid", "scale", "position_m", "orientation", NULL};
+static const char *const mesh_keys[] = {"body", "obj", "funnel", "grid", "pelvis", "scale", "position_m", "orientation", NULL};
+static const char *const pelvis_keys[] = {"source", "bone", "decimated", NULL};
+static const char *const bone_names[] = {"hip_left", "hip_right", "sacrum", "coccyx", "all"};
 static const char *const funnel_keys[] = {"top_radius_m", "bottom_radius_m", "height_m", "wall_m", "segments", "rings", NULL};
 static const char *const grid_keys[] = {"size_m", "cells", NULL};
 static const char *const orient_keys[] = {"axis", "angle_deg", NULL};
@@ -43,6 +47,29 @@ static void read_obj_path(json_t *o, const char *path, const char *data_dir, spe
     else if (access(m->path, R_OK) != 0)
         spec_errorf(e, p, "cannot read mesh file %s (relative names resolve against PARTUS_ANATOMY_DIR, else %s)",
                     m->path, data_dir);
+}
+
+static void read_pelvis(json_t *pv, const char *path, spec_contact_mesh *m, spec_errors *e)
+{
+    if (!spec_expect_object(pv, path, e)) return;
+    spec_unknown_keys(pv, path, pelvis_keys, e);
+    char src[32], bone[32], p[300];
+    spec_path_key(p, sizeof p, path, "source");
+    if (spec_string(pv, "source", path, "", 1, src, sizeof src, e) == 1) {
+        m->pelvis_source = anat_source_from_name(src);
+        char dir[1024];
+        if (m->pelvis_source < 0) spec_errorf(e, p, "'%s' is not a pelvis; use %s", src, anat_source_names());
+        else if (m->pelvis_source == ANAT_SOURCE_VHF && !pt_anatomy_dir(NULL, dir, sizeof dir))
+            spec_errorf(e, p, "no anatomy directory for 'vhf' (set PARTUS_ANATOMY_DIR to the Visible Human Female pelvis)");
+    }
+    spec_path_key(p, sizeof p, path, "bone");
+    m->pelvis_bone = -1;
+    if (spec_string(pv, "bone", path, "all", 0, bone, sizeof bone, e) >= 0) {
+        for (int b = 0; b <= PT_CMESH_ALL_BONES; b++)
+            if (strcmp(bone, bone_names[b]) == 0) m->pelvis_bone = b;
+        if (m->pelvis_bone < 0) spec_errorf(e, p, "'%s' is not a bone; use hip_left, hip_right, sacrum, coccyx or all", bone);
+    }
+    spec_bool(pv, "decimated", path, 0, &m->pelvis_decimated, e);
 }
 
 static void read_mesh(json_t *o, const char *path, const char *data_dir, spec_contact_mesh *m, spec_errors *e)
@@ -76,13 +103,17 @@ static void read_mesh(json_t *o, const char *path, const char *data_dir, spec_co
             else spec_errorf(e, p, "axis is the zero vector; an axis needs a direction");
         }
     }
-    json_t *fun = json_object_get(o, "funnel"), *grid = json_object_get(o, "grid");
-    int nsrc = (json_object_get(o, "obj") != NULL) + (fun != NULL) + (grid != NULL);
+    json_t *fun = json_object_get(o, "funnel"), *grid = json_object_get(o, "grid"), *pv = json_object_get(o, "pelvis");
+    int nsrc = (json_object_get(o, "obj") != NULL) + (fun != NULL) + (grid != NULL) + (pv != NULL);
     if (nsrc != 1) {
-        spec_errorf(e, path, "needs exactly one of obj, funnel or grid (has %d)", nsrc);
+        spec_errorf(e, path, "needs exactly one of obj, funnel, grid or pelvis (has %d)", nsrc);
         return;
     }
-    if (fun) {
+    if (pv) {
+        m->kind = PT_CMESH_PELVIS;
+        spec_path_key(p, sizeof p, path, "pelvis");
+        read_pelvis(pv, p, m, e);
+    } else if (fun) {
         m->kind = PT_CMESH_FUNNEL;
         spec_path_key(p, sizeof p, path, "funnel");
         if (!spec_expect_object(fun, p, e)) return;

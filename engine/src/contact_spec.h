@@ -2,6 +2,7 @@
 #ifndef PARTUS_CONTACT_SPEC_H
 #define PARTUS_CONTACT_SPEC_H
 
+#include "partus/anatomy.h"
 #include "partus/model.h"
 #include "partus/spec.h"
 #include "spec_read.h"
@@ -10,7 +11,10 @@
 #define PT_CONTACT_MAX_BODY 16
 #define PT_CONTACT_PATH_LEN 512
 
-enum { PT_CMESH_OBJ = 0, PT_CMESH_FUNNEL, PT_CMESH_GRID };
+enum { PT_CMESH_OBJ = 0, PT_CMESH_FUNNEL, PT_CMESH_GRID, PT_CMESH_PELVIS };
+
+/* The pelvis mesh's bone: a ptt_pelvis_bone, or all four as one mesh. */
+#define PT_CMESH_ALL_BONES PTT_PELVIS_NBONE
 
 typedef struct {
     char body[PT_NAME_LEN];        /* the body that carries the mesh */
@@ -22,6 +26,9 @@ typedef struct {
     int funnel_n[2];               /* segments, rings */
     double grid[2];                /* size x, z (m) */
     int grid_n[2];                 /* cells x, z */
+    int pelvis_source;             /* a ptt_pelvis_type or ANAT_SOURCE_VHF */
+    int pelvis_bone;               /* a ptt_pelvis_bone or PT_CMESH_ALL_BONES */
+    int pelvis_decimated;          /* the VHF's 12k-triangle parts */
 } spec_contact_mesh;
 
 typedef struct {

@@ -6,6 +6,7 @@
 
 #include "check.h"
 #include "contact_model.h"
+#include "partus/anatomy.h"
 #include "partus/partus.h"
 
 static char json[4096];
@@ -45,9 +46,20 @@ static void bad_sections_are_named(void)
                "contact.friction");
     spec_fails("{\"meshes\": [{\"body\": \"womb\", \"grid\": {\"size_m\": [1, 0, 1]}}]}",
                "contact.meshes[0].body: 'womb' is not a body");
-    spec_fails("{\"meshes\": [{\"body\": \"pelvis\"}]}", "contact.meshes[0]: needs exactly one of obj, funnel or grid");
+    spec_fails("{\"meshes\": [{\"body\": \"pelvis\"}]}", "contact.meshes[0]: needs exactly one of obj, funnel, grid or pelvis");
     spec_fails("{\"meshes\": [{\"body\": \"pelvis\", \"obj\": \"a.obj\", \"grid\": {\"size_m\": [1, 0, 1]}}]}",
-               "needs exactly one of obj, funnel or grid (has 2)");
+               "needs exactly one of obj, funnel, grid or pelvis (has 2)");
+    spec_fails("{\"meshes\": [{\"body\": \"pelvis\", \"pelvis\": {\"bone\": \"sacrum\"}}]}",
+               "contact.meshes[0].pelvis.source");
+    spec_fails("{\"meshes\": [{\"body\": \"pelvis\", \"pelvis\": {\"source\": \"oval\"}}]}",
+               "contact.meshes[0].pelvis.source: 'oval' is not a pelvis; use gynecoid, android, anthropoid, platypelloid or vhf");
+    spec_fails("{\"meshes\": [{\"body\": \"pelvis\", \"pelvis\": {\"source\": \"android\", \"bone\": \"femur\"}}]}",
+               "contact.meshes[0].pelvis.bone: 'femur' is not a bone; use hip_left, hip_right, sacrum, coccyx or all");
+    spec_fails("{\"meshes\": [{\"body\": \"pelvis\", \"pelvis\": {\"source\": \"android\", \"decimated\": 1}}]}",
+               "contact.meshes[0].pelvis.decimated");
+    spec_fails("{\"meshes\": [{\"body\": \"pelvis\", \"pelvis\": {\"source\": \"android\", \"side\": 1}}]}",
+               "contact.meshes[0].pelvis.side: unknown field");
+    spec_fails("{\"meshes\": [{\"body\": \"pelvis\", \"pelvis\": \"gynecoid\"}]}", "contact.meshes[0].pelvis");
     spec_fails("{\"meshes\": [{\"body\": \"pelvis\", \"obj\": \"/nonexistent/pelvis.obj\"}]}",
                "contact.meshes[0].obj: cannot read mesh file /nonexistent/pelvis.obj");
     spec_fails("{\"meshes\": [{\"body\": \"pelvis\", \"funnel\": {\"top_radius_m\": 0.08}}]}",
@@ -128,4 +140,48 @@ static void good_section_compiles(void)
     pt_spec_free(s);
 }
 
-CHECK_MAIN("contact_spec", CASE(bad_sections_are_named), CASE(scenes_that_cannot_collide), CASE(good_section_compiles))
+/* Pelvis meshes: each bone as the procedural pelvis builds it, placed in the pelvis frame and
+ * then moved like any mesh; "all" is the four bones in one mesh. */
+static void pelvis_meshes_compile(void)
+{
+    char err[2048] = "";
+    pt_pelvimetry p;
+    pt_pelvis pv;
+    pt_pelvimetry_preset(PTT_ANDROID, &p);
+    CHECK_EQ_INT(pt_anatomy_pelvis_procedural(&p, &pv, err, sizeof err), 0);
+    const char *c = "{\"meshes\": [{\"body\": \"pelvis\", \"pelvis\": {\"source\": \"android\", \"bone\": \"hip_left\"}},"
+                    " {\"body\": \"pelvis\", \"pelvis\": {\"source\": \"android\", \"bone\": \"coccyx\"}, \"position_m\": [0, 0.01, 0]},"
+                    " {\"body\": \"pelvis\", \"pelvis\": {\"source\": \"android\"}}]}";
+    const char *text = scene(c, HEAD);
+    pt_spec *s = pt_spec_parse(text, strlen(text), err, sizeof err);
+    CHECK_MSG(s != NULL, "spec: %s", err);
+    pt_model *m = s ? pt_compile(s, err, sizeof err) : NULL;
+    CHECK_MSG(m != NULL, "compile: %s", err);
+    if (m) {
+        const pt_contact_model *cm = m->contact;
+        CHECK_EQ_INT(cm->nmesh, 3);
+        CHECK_EQ_INT(cm->mesh[0].mesh.ntri, pv.bone[PTT_HIP_LEFT]->ntri);
+        CHECK_NEAR(cm->mesh[0].mesh.vert[0], pv.bone[PTT_HIP_LEFT]->vert[0], 1e-15);
+        CHECK_NEAR(cm->mesh[0].mesh.vert[4], pv.bone[PTT_HIP_LEFT]->vert[4], 1e-15);
+        CHECK_EQ_INT(cm->mesh[1].mesh.ntri, pv.bone[PTT_COCCYX]->ntri);
+        CHECK_NEAR(cm->mesh[1].pos[1], 0.01, 0);
+        int all = 0;
+        for (int b = 0; b < PTT_PELVIS_NBONE; b++) all += pv.bone[b]->ntri;
+        CHECK_EQ_INT(cm->mesh[2].mesh.ntri, all);
+        pt_model_free(m);
+    }
+    pt_spec_free(s);
+    pt_anatomy_pelvis_free(&pv);
+    /* The Visible Human Female pelvis from a directory that is not there fails to compile. */
+    const char *old = getenv("PARTUS_ANATOMY_DIR");
+    char *saved = old ? strdup(old) : NULL;
+    setenv("PARTUS_ANATOMY_DIR", "/nonexistent/anatomy", 1);
+    compile_fails("{\"meshes\": [{\"body\": \"pelvis\", \"pelvis\": {\"source\": \"vhf\", \"bone\": \"sacrum\"}}]}", HEAD,
+                  "contact mesh on 'pelvis': ");
+    if (saved) setenv("PARTUS_ANATOMY_DIR", saved, 1);
+    else unsetenv("PARTUS_ANATOMY_DIR");
+    free(saved);
+}
+
+CHECK_MAIN("contact_spec", CASE(bad_sections_are_named), CASE(scenes_that_cannot_collide), CASE(good_section_compiles),
+           CASE(pelvis_meshes_compile))
