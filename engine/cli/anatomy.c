@@ -1,10 +1,12 @@
 /* partus anatomy: write the pelvis (procedural or the Visible Human Female), the fetal head and
- * the trunk as OBJ files in the pelvis frame, with their landmarks and pelvimetry, for scenarios
- * (contact meshes) and the viewer. The real pelvis is read from the anatomy directory and the
+ * the trunk as OBJ files in the pelvis frame, with their landmarks and pelvimetry, and the
+ * surfaces of the soft tissues generated around that pelvis, for scenarios (contact meshes) and
+ * the viewer. The real pelvis is read from the anatomy directory and the
  * files written from it stay outside the repository (out/ is ignored). */
 #include "cli.h"
 #include "trimesh.h"
 #include "partus/anatomy.h"
+#include "partus/anatomy_tissue.h"
 #include "partus/partus.h"
 
 #include <errno.h>
@@ -28,12 +30,29 @@ static int write_obj(const char *dir, const char *name, const pt_trimesh *m)
     return rename(tmp, path);
 }
 
+/* The boundary of a tissue (its nodes with the faces that use them) as OBJ; *ntri its faces. */
+static int write_tissue(const char *dir, const char *name, const pt_tetmesh *t, int *ntri)
+{
+    pt_surfmesh s;
+    char err[256];
+    if (pt_tetmesh_boundary(t, &s, err, sizeof err) != 0) return -1;
+    pt_trimesh m = {.nvert = s.nvert, .ntri = s.ntri, .vert = s.vert, .tri = s.tri};
+    int rc = write_obj(dir, name, &m);
+    *ntri = s.ntri;
+    pt_surfmesh_free(&s);
+    return rc;
+}
+
+typedef struct {
+    int nelem, nnode, nfixed, ntri;
+} tissue_counts;
+
 static void v3(FILE *f, const char *key, pt_vec3 v, int last)
 {
     fprintf(f, "    \"%s\": [%.5f, %.5f, %.5f]%s\n", key, v.x, v.y, v.z, last ? "" : ",");
 }
 
-static int write_info(const char *dir, const char *source, const pt_pelvis *p)
+static int write_info(const char *dir, const char *source, const pt_pelvis *p, const tissue_counts *tc, int full)
 {
     char path[1200];
     snprintf(path, sizeof path, "%s/anatomy.json", dir);
@@ -60,23 +79,29 @@ static int write_info(const char *dir, const char *source, const pt_pelvis *p)
     fprintf(f, "  },\n  \"sacroiliac_axis\": {\"origin_m\": [%.5f, %.5f, %.5f], \"x_axis\": [%.5f, %.5f, %.5f]},\n",
             p->sacroiliac.origin.x, p->sacroiliac.origin.y, p->sacroiliac.origin.z, p->sacroiliac.x_axis.x,
             p->sacroiliac.x_axis.y, p->sacroiliac.x_axis.z);
-    fprintf(f, "  \"sacrococcygeal_axis\": {\"origin_m\": [%.5f, %.5f, %.5f], \"x_axis\": [%.5f, %.5f, %.5f]}\n}\n",
+    fprintf(f, "  \"sacrococcygeal_axis\": {\"origin_m\": [%.5f, %.5f, %.5f], \"x_axis\": [%.5f, %.5f, %.5f]},\n",
             p->sacrococcygeal.origin.x, p->sacrococcygeal.origin.y, p->sacrococcygeal.origin.z,
             p->sacrococcygeal.x_axis.x, p->sacrococcygeal.x_axis.y, p->sacrococcygeal.x_axis.z);
+    fprintf(f, "  \"tissues\": {\"resolution\": \"%s\"", full ? "full" : "coarse");
+    for (int k = 0; k < PTT_TISSUE_NKIND; k++)
+        fprintf(f, ",\n    \"%s\": {\"obj\": \"%s.obj\", \"tetrahedra\": %d, \"nodes\": %d, \"fixed_nodes\": %d, \"surface_triangles\": %d}",
+                pt_tissue_kind_name(k), pt_tissue_kind_name(k), tc[k].nelem, tc[k].nnode, tc[k].nfixed, tc[k].ntri);
+    fprintf(f, "\n  }\n}\n");
     return fclose(f);
 }
 
 int cli_anatomy(int argc, char **argv)
 {
     const char *pelvis = "gynecoid", *out = "out/anatomy";
-    int decimated = 0;
+    int decimated = 0, full = 0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--pelvis") == 0 && i + 1 < argc) pelvis = argv[++i];
         else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) out = argv[++i];
         else if (strcmp(argv[i], "--decimated") == 0) decimated = 1;
+        else if (strcmp(argv[i], "--full") == 0) full = 1;
         else {
             fprintf(stderr, "usage: partus anatomy [--pelvis gynecoid|android|anthropoid|platypelloid|vhf] "
-                            "[--decimated] [--out DIR]\n");
+                            "[--decimated] [--full] [--out DIR]\n");
             return 2;
         }
     }
@@ -112,13 +137,30 @@ int cli_anatomy(int argc, char **argv)
     else if (cli_make_dirs(out) < 0) { fprintf(stderr, "partus anatomy: cannot create %s: %s\n", out, strerror(errno)); ok = 0; }
     for (int b = 0; ok && b < PTT_PELVIS_NBONE; b++)
         if (write_obj(out, bone_names[b], pv.bone[b]) != 0) ok = 0;
+    tissue_counts tc[PTT_TISSUE_NKIND] = {{0}};
+    for (int k = 0; ok && k < PTT_TISSUE_NKIND; k++) {
+        pt_tetmesh t;
+        int *fixed;
+        if (pt_anatomy_tissue(&pv, k, full, &t, &fixed, &tc[k].nfixed, err, sizeof err) != 0) {
+            fprintf(stderr, "partus anatomy: %s\n", err);
+            ok = 0;
+            break;
+        }
+        tc[k].nelem = t.nelem;
+        tc[k].nnode = t.nnode;
+        if (write_tissue(out, pt_tissue_kind_name(k), &t, &tc[k].ntri) != 0) ok = 0;
+        free(fixed);
+        pt_tetmesh_free(&t);
+    }
     if (ok && (write_obj(out, "fetal_head", &head) != 0 || write_obj(out, "fetal_trunk", &trunk) != 0 ||
-               write_info(out, pelvis, &pv) != 0)) ok = 0;
+               write_info(out, pelvis, &pv, tc, full) != 0)) ok = 0;
     if (ok) {
         int ntri = 0;
         for (int b = 0; b < PTT_PELVIS_NBONE; b++) ntri += pv.bone[b]->ntri;
-        printf("%s pelvis (%d triangles), fetal head (BPD %.1f cm, %d triangles), trunk (%d triangles) in %s/\n",
-               pelvis, ntri, 100 * hp.bpd_m, head.ntri, trunk.ntri, out);
+        printf("%s pelvis (%d triangles), fetal head (BPD %.1f cm, %d triangles), trunk (%d triangles), "
+               "pelvic floor, sacrospinous ligaments and cervix (%s: %d, %d and %d tetrahedra) in %s/\n",
+               pelvis, ntri, 100 * hp.bpd_m, head.ntri, trunk.ntri, full ? "full" : "coarse", tc[0].nelem, tc[1].nelem,
+               tc[2].nelem, out);
     } else if (errno) {
         fprintf(stderr, "partus anatomy: writing %s failed: %s\n", out, strerror(errno));
     }

@@ -11,7 +11,7 @@ static void usage(FILE *f)
             "usage: partus run SCENARIO.json [--duration S] [--out DIR] [--sample-hz N]\n"
             "       partus check SCENARIO.json...\n"
             "       partus sweep SWEEP.json [--jobs N | --index I | --collect]\n"
-            "       partus anatomy [--pelvis TYPE|vhf] [--decimated] [--out DIR]\n"
+            "       partus anatomy [--pelvis TYPE|vhf] [--decimated] [--full] [--out DIR]\n"
             "       partus --version\n"
             "\n"
             "run    steps the scenario headless and writes DIR/metrics.csv and DIR/summary.json\n"
@@ -20,8 +20,10 @@ static void usage(FILE *f)
             "sweep  runs a grid or list of parameter sets (one process each, N at a time) and\n"
             "       collects DIR/results.csv and results.json; --index runs one case (batch arrays)\n"
             "anatomy writes the pelvis bones, fetal head and trunk as OBJ in the pelvis frame, with\n"
-            "       landmarks and pelvimetry (anatomy.json); vhf reads the Visible Human Female pelvis\n"
-            "       from the anatomy directory ($PARTUS_ANATOMY_DIR)\n");
+            "       landmarks and pelvimetry (anatomy.json), and the surfaces of the pelvic floor,\n"
+            "       sacrospinous ligaments and cervix generated around it (--full: at the thesis's\n"
+            "       resolution); vhf reads the Visible Human Female pelvis from the anatomy\n"
+            "       directory ($PARTUS_ANATOMY_DIR)\n");
 }
 
 int main(int argc, char **argv)

@@ -59,11 +59,14 @@ if [ $rc -ne 0 ] && [[ $out == *"cannot write"* ]]; then pass run_unwritable_out
 ha=$(grep state_hash "$tmp/a/summary.json"); hb=$(grep state_hash "$tmp/b/summary.json")
 if [ -n "$ha" ] && [ "$ha" = "$hb" ]; then pass run_is_deterministic; else fail run_is_deterministic "$ha vs $hb"; fi
 
-# anatomy: the procedural pelvis, head and trunk as OBJ in the pelvis frame, with pelvimetry
+# anatomy: the procedural pelvis, head and trunk as OBJ in the pelvis frame, with pelvimetry, and
+# the tissue surfaces (the OBJ's faces are the boundary the summary counts)
 out=$("$partus" anatomy --pelvis android --out "$tmp/anat" 2>&1); rc=$?
 faces=$(grep -c '^f ' "$tmp/anat/sacrum.obj" 2>/dev/null)
+floor=$(grep -c '^f ' "$tmp/anat/pelvic_floor.obj" 2>/dev/null)
 if [ $rc -eq 0 ] && [ -s "$tmp/anat/hip_bone_L.obj" ] && [ -s "$tmp/anat/fetal_head.obj" ] && [ "${faces:-0}" -gt 100 ] \
-   && /usr/bin/python3 -c "import json,sys; d=json.load(open('$tmp/anat/anatomy.json')); sys.exit(0 if d['pelvis']=='android' and 8 < d['pelvimetry_cm']['interspinous'] < 12 else 1)"; then
+   && [ -s "$tmp/anat/cervix.obj" ] && [ -s "$tmp/anat/sacrospinous.obj" ] \
+   && /usr/bin/python3 -c "import json,sys; d=json.load(open('$tmp/anat/anatomy.json')); t=d['tissues']; sys.exit(0 if d['pelvis']=='android' and 8 < d['pelvimetry_cm']['interspinous'] < 12 and t['pelvic_floor']['surface_triangles']==${floor:-0} > 0 and t['pelvic_floor']['fixed_nodes'] > 0 else 1)"; then
   pass anatomy_writes_meshes; else fail anatomy_writes_meshes "rc=$rc $out"; fi
 out=$("$partus" anatomy --pelvis oval 2>&1); rc=$?
 if [ $rc -eq 2 ] && [[ $out == *"'oval' is not a pelvis"* ]]; then pass anatomy_bad_pelvis; else fail anatomy_bad_pelvis "rc=$rc $out"; fi
