@@ -5,7 +5,9 @@
  *                 of the arcus tendineus and the ischial spines down and back to the coccyx, open
  *                 in front as the urogenital hiatus (about 5.7 cm antero-posterior from the lower
  *                 border of the symphysis, 3.8 cm across). Fixed: the nodes of its attachment rim
- *                 that lie within PT_TISSUE_FIX_DISTANCE_M of bone;
+ *                 that lie within PT_TISSUE_FIX_DISTANCE_M of bone (where a pelvis has no bone at
+ *                 the sidewall, as the procedural one across its obturator region, and between
+ *                 the spine and the coccyx, the rim is free);
  *   sacrospinous  left and right ligaments, triangular bands from each ischial spine to the lateral
  *                 border of the lower sacrum and coccyx. Fixed: the nodes of both ends that lie
  *                 within PT_TISSUE_FIX_DISTANCE_M of bone;
