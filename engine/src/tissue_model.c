@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define TISSUE_PARALLEL_MIN_ELEMS 8192
+
 /* A moving body with a primitive shape: what a tissue touches when its list is not given. */
 static int touchable(const pt_model *m, int b) { return !m->body_fixed[b] && m->body_shape[b] != PT_SHAPE_NONE; }
 
@@ -52,6 +54,9 @@ int tissue_compile(const pt_model *m, const spec_tissue *s, int ntissue, pt_tiss
         if (resolve_bodies(m, &s[i], t, err, errsz) < 0 || tissue_build(&s[i], &t->mesh, &t->tled, err, errsz) < 0)
             goto fail;
         tm->ntissue++;
+        /* In a step each substep is its own advance, so each pays for starting a thread team;
+         * below this size that costs more than the second thread saves. */
+        if (t->tled.parallel_min_elems < TISSUE_PARALLEL_MIN_ELEMS) t->tled.parallel_min_elems = TISSUE_PARALLEL_MIN_ELEMS;
         char inner[256];
         if (pt_tetmesh_boundary(&t->mesh, &t->surface, inner, sizeof inner) != 0) {
             snprintf(err, errsz, "tissue '%s': %s", t->name, inner);
