@@ -12,6 +12,11 @@ fail() { echo "FAIL cli/$1: $2"; }
 if out=$("$partus" check assets/scenarios/neck-bench.json 2>&1) && [[ $out == *"ok (2 bodies, 1 bushings"* ]]; then
   pass check_valid; else fail check_valid "$out"; fi
 
+# check: every scenario and sweep the project ships is valid
+bad=""
+for f in assets/scenarios/*.json; do "$partus" check "$f" >/dev/null 2>&1 || bad="$bad $f"; done
+if [ -z "$bad" ]; then pass shipped_scenarios_are_valid; else fail shipped_scenarios_are_valid "$bad"; fi
+
 # check: every problem of a broken file at once, non-zero exit
 cat >"$tmp/bad.json" <<'JSON'
 {"time_step_s": -1, "bodies": [{"name": "trunk", "mass_kg": 1e9, "inertia_kg_m2": [1, 1, 1]}],

@@ -76,7 +76,8 @@ async def load_set_get():
         rc, out, _ = await ctl(d, "get", "params")
         assert rc == 0 and len(out.splitlines()) == len(params) and K_FLEX in out
         rc, out, _ = await ctl(d, "scenarios")
-        assert rc == 0 and out.split() == ["neck-bench.json"], out
+        shipped = sorted(os.listdir(os.path.join(os.environ["PARTUS_ROOT"], "assets", "scenarios")))
+        assert rc == 0 and out.split() == shipped and "neck-bench.json" in shipped, out
         await c.close()
 
 

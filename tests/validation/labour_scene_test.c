@@ -1,0 +1,103 @@
+/* The default labour scene (assets/scenarios/labour-lot.json) over its first 40 s: the head
+ * descends into the pelvis, engages and presses on the pelvic floor, which carries part of the
+ * expulsion force and stretches; nothing is rolled back. And the mass scaling it uses to step
+ * the levator ani at 0.2 ms is checked against a reference run at half that step (a quarter of
+ * the added mass), with the acceptance rule of the scene's real-time budget: the same events in
+ * the same order, event times within 10%, final rotation within 10 degrees, and here also the
+ * final station within 2 mm. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "scene.h"
+
+static char *scenario_text(const char *target_dt)
+{
+    FILE *f = fopen("assets/scenarios/labour-lot.json", "rb");
+    CHECK(f != NULL);
+    if (!f) return NULL;
+    static char buf[1 << 16];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = 0;
+    char *at = strstr(buf, "\"target_dt_s\": 0.0002");
+    CHECK(at != NULL);
+    if (!at) return NULL;
+    static char out[1 << 16];
+    snprintf(out, sizeof out, "%.*s\"target_dt_s\": %s%s", (int)(at - buf), buf, target_dt,
+             at + strlen("\"target_dt_s\": 0.0002"));
+    return out;
+}
+
+typedef struct {
+    double event[PT_NEVENT], rotation, station, floor_force_max, stretch;
+    long warnings;
+    double scale;
+} outcome;
+
+static outcome run(const char *target_dt, double seconds)
+{
+    outcome o;
+    memset(&o, 0, sizeof o);
+    char *json = scenario_text(target_dt);
+    pt_model *m = json ? scene_compile(json) : NULL;
+    if (!m) return o;
+    pt_data *d = pt_data_create(m);
+    long n = (long)(seconds / m->dt + 0.5);
+    for (long i = 0; i < n; i++) {
+        pt_step(m, d);
+        pt_tissue_status st;
+        pt_tissue_status_get(m, d, 0, &st);
+        o.floor_force_max = fmax(o.floor_force_max, sqrt(st.force[0] * st.force[0] + st.force[1] * st.force[1] +
+                                                          st.force[2] * st.force[2]));
+    }
+    for (int e = 0; e < PT_NEVENT; e++) o.event[e] = pt_event_time(m, d, e);
+    pt_labour_metrics lm;
+    pt_labour_metrics_of(m, d, &lm);
+    o.rotation = lm.rotation_deg;
+    o.station = lm.station_cm;
+    o.stretch = pt_tissue_max_stretch(m, d, 0, NULL);
+    o.warnings = (long)d->warnings;
+    pt_tissue_info ti;
+    pt_tissue_get(m, 0, &ti);
+    o.scale = ti.mass_scale;
+    pt_data_free(d);
+    pt_model_free(m);
+    return o;
+}
+
+static void print(const char *label, const outcome *o)
+{
+    printf("%s (mass scale %.0f): station %+.2f cm, rotation %.1f deg, floor force max %.1f N, stretch %.2f, "
+           "warnings %ld; events:",
+           label, o->scale, o->station, o->rotation, o->floor_force_max, o->stretch, o->warnings);
+    for (int e = 0; e < PT_NEVENT; e++)
+        if (o->event[e] >= 0) printf(" %s %.2f s", pt_event_name(e), o->event[e]);
+    printf("\n");
+}
+
+static void head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outcome(void)
+{
+    const double T = 40;
+    outcome a = run("0.0002", T), ref = run("0.0001", T);
+    print("scene", &a);
+    print("reference", &ref);
+    CHECK(ref.scale < a.scale / 3.5);
+    /* what the scene does */
+    CHECK(a.event[PT_EV_DESCENT] >= 0 && a.event[PT_EV_ENGAGEMENT] >= 0);
+    CHECK(a.event[PT_EV_DESCENT] < a.event[PT_EV_ENGAGEMENT]);
+    CHECK(a.station > 1.0);
+    CHECK(a.floor_force_max > 5.0);
+    CHECK(a.stretch > 1.2);
+    CHECK_EQ_INT(a.warnings, 0);
+    /* mass scaling changes none of it */
+    for (int e = 0; e < PT_NEVENT; e++) {
+        CHECK_MSG((a.event[e] >= 0) == (ref.event[e] >= 0), "event %s: %g vs %g", pt_event_name(e), a.event[e],
+                  ref.event[e]);
+        if (a.event[e] >= 0 && ref.event[e] >= 0) CHECK_NEAR(a.event[e], ref.event[e], 0.1 * ref.event[e]);
+    }
+    CHECK_NEAR(a.rotation, ref.rotation, 10.0);
+    CHECK_NEAR(a.station, ref.station, 0.2);
+    CHECK_EQ_INT(ref.warnings, 0);
+}
+
+CHECK_MAIN("labour_scene", CASE(head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outcome))
