@@ -140,7 +140,7 @@ static void mass_scaling_keeps_the_rest(void)
 
 static void threads_snapshot_and_runtime_material(void)
 {
-    pt_model *m = scene_compile(scenario(12, 1e-3));
+    pt_model *m = scene_compile(scenario(20, 1e-3));
     if (!m) return;
     CHECK(m->tissues->nelem >= m->tissues->tissue[0].tled.parallel_min_elems);
     pt_data *d1 = pt_data_create(m), *d2 = pt_data_create(m);
