@@ -122,6 +122,7 @@ static ptp_err op_subscribe(pd_conn *c, ptp_request *r, char *err, size_t errsz)
             const char *name = json_string_value(v);
             if (name && strcmp(name, "poses") == 0) fields |= PD_FIELD_POSES;
             else if (name && strcmp(name, "metrics") == 0) fields |= PD_FIELD_METRICS;
+            else if (name && strcmp(name, "tissues") == 0) fields |= PD_FIELD_TISSUES;
             else goto bad_fields;
         }
         if (!fields) goto bad_fields;
@@ -131,11 +132,12 @@ static ptp_err op_subscribe(pd_conn *c, ptp_request *r, char *err, size_t errsz)
     json_t *fl = json_array();
     if (fields & PD_FIELD_POSES) json_array_append_new(fl, json_string("poses"));
     if (fields & PD_FIELD_METRICS) json_array_append_new(fl, json_string("metrics"));
+    if (fields & PD_FIELD_TISSUES) json_array_append_new(fl, json_string("tissues"));
     reply(c, r->id, PTP_OK, NULL, json_pack("{s:I,s:f,s:o}", "session", (json_int_t)s->id, "rate_hz", rate, "fields", fl));
     pd_conn_subscribe(c, s, fields, rate);
     return PTP_OK;
 bad_fields:
-    snprintf(err, errsz, "argument \"fields\" must be a non-empty array of \"poses\", \"metrics\"");
+    snprintf(err, errsz, "argument \"fields\" must be a non-empty array of \"poses\", \"metrics\", \"tissues\"");
     return PTP_ERR_BAD_ARGS;
 }
 
@@ -197,6 +199,8 @@ static ptp_err op_record(pd_conn *c, ptp_request *r, int start, char *err, size_
         }
         s->rec = pd_record_open(pd.cfg.record_dir, s->id, pd_now(), err, errsz);
         if (!s->rec) return PTP_ERR_INTERNAL;
+        /* a recording starts with a tissue keyframe so that its replay can be decoded from the start */
+        s->tissue.force_key = 1;
         char *ev = s->net_scene ? ptp_event("scene", s->id, s->net_time, json_loads(s->net_scene, 0, NULL)) : NULL;
         if (ev) pd_record_put(s->rec, PD_REC_PUSH, pd_now(), ev, strlen(ev));
         free(ev);

@@ -6,7 +6,7 @@
 #include "frame_out.h"
 #include "msg.h"
 
-enum { PD_FIELD_POSES = 1, PD_FIELD_METRICS = 2, PD_FIELD_ALL = 3 };
+enum { PD_FIELD_POSES = 1, PD_FIELD_METRICS = 2, PD_FIELD_TISSUES = 4, PD_FIELD_ALL = 7 };
 #define PD_CLOSE_TOO_SLOW 4001
 
 struct pd_conn {
@@ -24,7 +24,9 @@ struct pd_conn {
     pd_msgq q;
     pd_frame *cur;            /* frame being written, message cur_msg next */
     size_t cur_msg;
+    pd_frame *pending_key;    /* a keyframe that pending's tissue deltas refer to, sent before it */
     pd_frame *pending;        /* latest frame not yet started (latest wins) */
+    uint64_t key_seq;         /* the tissue keyframe the client holds once the queued frames are sent */
     pd_frame *deferred;       /* latest frame held back by the subscriber's rate, sent by a timer */
     int skipped;              /* consecutive frames replaced before they were sent */
     /* stream subscription */

@@ -11,6 +11,13 @@ pd_frame *pd_frame_new(ptp_packed *pk)
     }
     f->refs = 1;
     f->pk = *pk;
+    ptp_header h;
+    if (pk->nmsg && ptp_header_read(pk->data + pk->off[0], pk->len[0], &h) == 0) {
+        f->seq = h.seq;
+        f->base_seq = h.base_seq;
+    } else {
+        f->seq = f->base_seq = 0;
+    }
     return f;
 }
 

@@ -6,7 +6,8 @@
 
 typedef struct {
     int refs;
-    ptp_packed pk;  /* messages with LWS_PRE headroom */
+    uint64_t seq, base_seq; /* from its header: a keyframe has base_seq == seq */
+    ptp_packed pk;          /* messages with LWS_PRE headroom */
 } pd_frame;
 
 /* Takes ownership of pk. NULL when out of memory (pk is then freed). */

@@ -1,16 +1,20 @@
-/* Dynamic HTTP: /healthz, /metrics (Prometheus text) and /api/sessions (JSON). Files under /
- * come from the web_root mount and never reach this callback. */
+/* Dynamic HTTP: /healthz, /metrics (Prometheus text), /api/sessions (JSON) and the tissue meshes
+ * /api/sessions/<id>/tissues/<i>.json. Files under / come from the web_root mount and never
+ * reach this callback. Bodies go out in pieces, one per WRITEABLE. */
 #include "conn.h"
 #include "stats.h"
+#include "tissue_mesh.h"
 
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#define PIECE 32768 /* body bytes per write */
+
 typedef struct {
     unsigned char *buf; /* LWS_PRE + body */
-    size_t len;
+    size_t len, sent;
 } http_reply;
 
 const size_t pd_http_pss_size = sizeof(http_reply);
@@ -73,6 +77,26 @@ static void metrics_text(ptp_buf *b)
         add(b, "partus_commands_total{result=\"%s\"} %llu\n", ptp_err_name((ptp_err)k), atomic_load(&pd_stat.commands[k]));
 }
 
+/* A tissue mesh of a session, or a 404 that says what is missing. */
+static unsigned tissue_mesh(ptp_buf *b, unsigned session, unsigned tissue)
+{
+    pd_session *s = pd_find_session(session);
+    if (!s) {
+        add(b, "no session %u (see /api/sessions)\n", session);
+        return HTTP_STATUS_NOT_FOUND;
+    }
+    if (tissue >= (unsigned)s->net_nmesh) {
+        add(b, "session %u has no tissue %u (it has %d; see the scene's tissues)\n", session, tissue, s->net_nmesh);
+        return HTTP_STATUS_NOT_FOUND;
+    }
+    size_t n = s->net_mesh_len[tissue];
+    if (ptp_buf_reserve(b, n + 1) == 0) {
+        memcpy(b->data + b->len, s->net_mesh[tissue], n);
+        b->len += n;
+    }
+    return HTTP_STATUS_OK;
+}
+
 int pd_http_callback(struct lws *wsi, enum lws_callback_reasons reason, void *user, void *in, size_t len)
 {
     http_reply *r = user;
@@ -85,7 +109,7 @@ int pd_http_callback(struct lws *wsi, enum lws_callback_reasons reason, void *us
         ptp_buf_reserve(&body, LWS_PRE);
         body.len = LWS_PRE;
         const char *type = "text/plain; charset=utf-8";
-        unsigned status = HTTP_STATUS_OK;
+        unsigned status = HTTP_STATUS_OK, session, tissue;
         if (lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI) <= 0) {
             status = HTTP_STATUS_METHOD_NOT_ALLOWED;
             add(&body, "only GET\n");
@@ -103,12 +127,16 @@ int pd_http_callback(struct lws *wsi, enum lws_callback_reasons reason, void *us
             json_decref(o);
             add(&body, "%s\n", t ? t : "{}");
             free(t);
+        } else if (pd_tissue_mesh_path(uri, &session, &tissue)) {
+            status = tissue_mesh(&body, session, tissue);
+            if (status == HTTP_STATUS_OK) type = "application/json";
         } else {
             status = HTTP_STATUS_NOT_FOUND;
             add(&body, "not found\n");
         }
         r->buf = body.data;
         r->len = body.len - LWS_PRE;
+        r->sent = 0;
         unsigned char hdr[LWS_PRE + 512], *start = hdr + LWS_PRE, *p = start, *end = hdr + sizeof hdr - 1;
         if (lws_add_http_common_headers(wsi, status, type, (lws_filepos_t)r->len, &p, end) ||
             lws_add_http_header_by_token(wsi, WSI_TOKEN_HTTP_CACHE_CONTROL, (unsigned char *)"no-store", 8, &p, end) ||
@@ -119,10 +147,22 @@ int pd_http_callback(struct lws *wsi, enum lws_callback_reasons reason, void *us
     }
     case LWS_CALLBACK_HTTP_WRITEABLE: {
         if (!r || !r->buf) break;
-        int n = lws_write(wsi, r->buf + LWS_PRE, r->len, LWS_WRITE_HTTP_FINAL);
+        size_t piece = r->len - r->sent < PIECE ? r->len - r->sent : PIECE;
+        int last = r->sent + piece == r->len;
+        /* lws may use the LWS_PRE bytes ahead of a piece: they hold body bytes already written */
+        int n = lws_write(wsi, r->buf + LWS_PRE + r->sent, piece, last ? LWS_WRITE_HTTP_FINAL : LWS_WRITE_HTTP);
+        r->sent += piece;
+        if (n < (int)piece) {
+            free(r->buf);
+            r->buf = NULL;
+            return -1;
+        }
+        if (!last) {
+            lws_callback_on_writable(wsi);
+            return 0;
+        }
         free(r->buf);
         r->buf = NULL;
-        if (n < (int)r->len) return -1;
         if (lws_http_transaction_completed(wsi)) return -1;
         return 0;
     }

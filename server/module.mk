@@ -31,3 +31,10 @@ TEST_PROGRAMS += $(SERVER_CLIENT)
 $(BUILD)/tests/bench/stream_bench.o: CFLAGS += $(PROTO_CFLAGS)
 $(BUILD)/tests/bench/stream_bench: $(LIBPROTO) | $(PARTUSD)
 $(BUILD)/tests/bench/stream_bench: LDLIBS_ENGINE := $(LIBPROTO) -lwebsockets $(LDLIBS_ENGINE)
+
+# The engine run in-process that the tissue streaming test (server_tissue_test.py) compares
+# partusd's frames with.
+TISSUE_REFERENCE := $(BUILD)/tests/integration/tissue_reference
+$(TISSUE_REFERENCE): $(BUILD)/tests/integration/tissue_reference.o $(LIBPARTUS)
+	$(CC) $(CFLAGS) $^ -o $@ $(LDLIBS_ENGINE)
+TEST_PROGRAMS += $(TISSUE_REFERENCE)

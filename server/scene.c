@@ -1,6 +1,9 @@
 /* The scene description a viewer needs before frames make sense: bodies in pose-block order,
- * their shapes, the metric names of the metrics block, the tissue quantum. */
+ * their shapes, the metric names of the metrics block, the tissues and their quantum. */
 #include "session.h"
+#include "tissue_mesh.h"
+
+#include <math.h>
 
 #include <jansson.h>
 
@@ -10,9 +13,29 @@ const char *const pd_metric_names[PD_NMETRIC] = {
     "neck_force_x_n", "neck_force_y_n", "neck_force_z_n",
     "neck_stretch_m", "kinetic_energy_j", "sim_time_s",
     "leading_y_m", "station_cm", "rotation_deg", "expulsion_n",
+    "tissue_force_n", "tissue_max_stretch",
 };
 
-void pd_metric_values(const pt_model *m, const pt_data *d, float out[PD_NMETRIC])
+double pd_tissue_stretch(const pt_model *m, const pt_data *d)
+{
+    double best = 0;
+    for (int i = 0; i < pt_tissue_count(m); i++) best = fmax(best, pt_tissue_max_stretch(m, d, i, NULL));
+    return best;
+}
+
+/* Magnitude of the total force the tissues exert on the fetal bodies (N). */
+static double tissue_force(const pt_model *m, const pt_data *d)
+{
+    double f[3] = {0, 0, 0};
+    for (int i = 0; i < pt_tissue_count(m); i++) {
+        pt_tissue_status st;
+        if (pt_tissue_status_get(m, d, i, &st) != PT_OK) continue;
+        for (int k = 0; k < 3; k++) f[k] += st.force[k];
+    }
+    return sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+}
+
+void pd_metric_values(const pt_model *m, const pt_data *d, double max_stretch, float out[PD_NMETRIC])
 {
     pt_metrics_t mt;
     pt_labour_metrics lm;
@@ -22,7 +45,8 @@ void pd_metric_values(const pt_model *m, const pt_data *d, float out[PD_NMETRIC]
                                   mt.neck_torque[0], mt.neck_torque[1], mt.neck_torque[2],
                                   mt.neck_force[0], mt.neck_force[1], mt.neck_force[2],
                                   mt.neck_stretch, mt.kinetic_energy, mt.time,
-                                  lm.leading_y, lm.station_cm, lm.rotation_deg, lm.expulsion_n};
+                                  lm.leading_y, lm.station_cm, lm.rotation_deg, lm.expulsion_n,
+                                  tissue_force(m, d), max_stretch};
     for (int i = 0; i < PD_NMETRIC; i++) out[i] = (float)v[i];
 }
 
@@ -53,7 +77,7 @@ static const char *shape_name(int shape)
     }
 }
 
-char *pd_scene_json(const pd_session *s, const pt_model *m, double frame_rate_hz)
+char *pd_scene_json(unsigned session, const char *scenario, const pt_model *m, double frame_rate_hz)
 {
     json_t *bodies = json_array();
     for (int i = 0; i < m->nbody; i++) {
@@ -65,9 +89,9 @@ char *pd_scene_json(const pd_session *s, const pt_model *m, double frame_rate_hz
     }
     json_t *metrics = json_array();
     for (int i = 0; i < PD_NMETRIC; i++) json_array_append_new(metrics, json_string(pd_metric_names[i]));
-    json_t *o = json_pack("{s:I,s:s,s:s,s:f,s:f,s:o,s:o,s:[],s:f}", "session", (json_int_t)s->id,
-                          "name", m->name, "scenario", s->scenario, "dt_s", m->dt, "frame_rate_hz",
-                          frame_rate_hz, "bodies", bodies, "metrics", metrics, "tissues", "quantum_m",
+    json_t *o = json_pack("{s:I,s:s,s:s,s:f,s:f,s:o,s:o,s:o,s:f}", "session", (json_int_t)session, "name",
+                          m->name, "scenario", scenario, "dt_s", m->dt, "frame_rate_hz", frame_rate_hz, "bodies",
+                          bodies, "metrics", metrics, "tissues", pd_tissue_scene_json(session, m), "quantum_m",
                           PTP_TISSUE_QUANTUM);
     char *text = json_dumps(o, JSON_COMPACT);
     json_decref(o);

@@ -51,7 +51,7 @@ void pd_session_free(pd_session *s)
         free(c);
     }
     pd_msgq_clear(&s->out);
-    for (int i = 0; i < 4; i++) pd_frame_unref(s->latest[i]);
+    for (int i = 0; i < PD_NMASK; i++) pd_frame_unref(s->latest[i]);
     for (int i = 0; i < PD_MAX_SNAPSHOTS; i++) free(s->snap[i]);
     if (s->slot_has_packed) ptp_packed_free(&s->slot_packed);
     free(s->slot_pose);
@@ -59,6 +59,11 @@ void pd_session_free(pd_session *s)
     free(s->net_scene);
     json_decref(s->load_id);
     free(s->scene);
+    for (int i = 0; i < s->nmesh; i++) free(s->mesh[i]);
+    for (int i = 0; i < s->net_nmesh; i++) free(s->net_mesh[i]);
+    pd_tissue_frame_free(&s->slot_tissue);
+    pd_tissue_frame_free(&s->net_tissue);
+    pd_tissue_stream_free(&s->tissue);
     free(s->resume_ckpt);
     pt_data_free(s->d);
     pt_model_free(s->m);

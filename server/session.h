@@ -7,15 +7,18 @@
 
 #include "frame_out.h"
 #include "msg.h"
+#include "tissue_frame.h"
+#include "tissue_stream.h"
 #include "partus/partus.h"
 #include "partus/proto.h"
 
 #include <pthread.h>
 #include <stdint.h>
 
-#define PD_NMETRIC 16
+#define PD_NMETRIC 18
 #define PD_MAX_SNAPSHOTS 8
 #define PD_MAX_QUEUED_CMDS 64
+#define PD_NMASK 8             /* field sets: PD_FIELD_POSES | PD_FIELD_METRICS | PD_FIELD_TISSUES */
 
 enum pd_session_state { PD_LOADING, PD_READY, PD_FAILED, PD_REPLAY };
 
@@ -50,9 +53,13 @@ typedef struct pd_session {
     int slot_nbody;
     float *slot_pose;         /* nbody x 7 */
     float slot_metric[PD_NMETRIC];
+    pd_tissue_frame slot_tissue; /* tissue displacements, sized when the model loads */
     ptp_packed slot_packed;   /* replay: a frame already encoded (moved out by the net thread) */
     int slot_has_packed;
     char *scene;              /* scene description (JSON object text), replaced on model swap */
+    char *mesh[PTP_MAX_TISSUES]; /* tissue meshes served over HTTP (JSON text), replaced with the scene */
+    size_t mesh_len[PTP_MAX_TISSUES];
+    int nmesh;
     uint64_t scene_version;
     int state;                /* enum pd_session_state */
     char error[2048];
@@ -72,6 +79,8 @@ typedef struct pd_session {
     double snap_time[PD_MAX_SNAPSHOTS];
     unsigned char *resume_ckpt; /* checkpoint image to restore after compiling */
     size_t resume_ckpt_len;
+    uint64_t model_gen;       /* models loaded so far: the tissue layout of the frame slot */
+    double stretch, stretch_wall; /* largest tissue stretch and when it was computed (wall s) */
 
     /* ---- network thread only ---- */
     uint64_t encoded_seq;
@@ -81,11 +90,16 @@ typedef struct pd_session {
     double net_time;
     char *net_scene;          /* copy of scene */
     uint64_t net_scene_version;
+    char *net_mesh[PTP_MAX_TISSUES]; /* taken over from mesh with the scene */
+    size_t net_mesh_len[PTP_MAX_TISSUES];
+    int net_nmesh;
+    pd_tissue_frame net_tissue;  /* copy of slot_tissue */
+    pd_tissue_stream tissue;     /* keyframes and deltas of the tissue blocks */
     int net_state;
     uint64_t load_conn;       /* the connection waiting for this session to load */
     json_t *load_id;
-    pd_frame *latest[4];      /* latest encoded frame per field mask (viewers' subscriptions) */
-    uint64_t latest_seq[4];
+    pd_frame *latest[PD_NMASK]; /* latest encoded frame per field mask (viewers' subscriptions) */
+    uint64_t latest_seq[PD_NMASK];
     int nviewers;
     struct pd_record *rec;
     int reaped;               /* to be removed after this service pass */
@@ -110,11 +124,31 @@ void *pd_session_replay_main(void *arg);
 /* Executes one command on the sim thread; returns the reply text (malloc'd) and its result. */
 char *pd_session_exec(pd_session *s, pd_cmd *cmd, ptp_err *result);
 
+/* What a session publishes about a model, built on the sim thread when the model loads
+ * (session_model.c): the pose and tissue slots sized for it, its scene description and its
+ * tissue meshes. */
+typedef struct {
+    float *pose;
+    pd_tissue_frame tissue;
+    char *scene;
+    char *mesh[PTP_MAX_TISSUES];
+    size_t mesh_len[PTP_MAX_TISSUES];
+    int nmesh;
+} pd_model_out;
+/* Builds it for model m of scenario `scenario` in session s. 0, or -1 when out of memory. */
+int pd_model_out_build(pd_model_out *o, pd_session *s, const char *scenario, const pt_model *m);
+/* Moves o into the session's slots, freeing what they held (the caller holds s->lock). */
+void pd_model_out_install(pd_session *s, pd_model_out *o);
+void pd_model_out_free(pd_model_out *o);
+
 /* The scene description of a compiled model (JSON object, malloc'd text). */
-char *pd_scene_json(const pd_session *s, const pt_model *m, double frame_rate_hz);
-/* Names of the PD_NMETRIC values of the metrics block, and filling them. */
+char *pd_scene_json(unsigned session, const char *scenario, const pt_model *m, double frame_rate_hz);
+/* Names of the PD_NMETRIC values of the metrics block, and filling them; max_stretch is the
+ * largest tissue stretch (pd_tissue_stretch), which callers refresh at their own rate. */
 extern const char *const pd_metric_names[PD_NMETRIC];
-void pd_metric_values(const pt_model *m, const pt_data *d, float out[PD_NMETRIC]);
+void pd_metric_values(const pt_model *m, const pt_data *d, double max_stretch, float out[PD_NMETRIC]);
+/* Largest principal stretch over every element of every tissue (O(elements)); 0 without tissue. */
+double pd_tissue_stretch(const pt_model *m, const pt_data *d);
 /* The cardinal movements that have happened: [{movement, time_s[, arrest]}]. */
 json_t *pd_events_json(const pt_model *m, const pt_data *d);
 /* One cardinal-movement event's data. */

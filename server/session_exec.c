@@ -54,7 +54,7 @@ static json_t *state_json(pd_session *s)
 static json_t *metrics_json(pd_session *s)
 {
     float v[PD_NMETRIC];
-    pd_metric_values(s->m, s->d, v);
+    pd_metric_values(s->m, s->d, pd_tissue_stretch(s->m, s->d), v);
     json_t *o = json_object();
     json_object_set_new(o, "time_s", json_real(s->d->time));
     for (int i = 0; i < PD_NMETRIC; i++)
@@ -118,30 +118,23 @@ static char *swap_model(pd_session *s, pd_cmd *c, ptp_err *result)
     pt_spec *spec = pt_spec_load(c->path, err, sizeof err);
     pt_model *m = spec ? pt_compile(spec, err, sizeof err) : NULL;
     pt_data *d = m ? pt_data_create(m) : NULL;
-    float *pose = d ? calloc((size_t)m->nbody * 7 + 1, sizeof *pose) : NULL;
-    if (!pose) {
-        if (m && !d) snprintf(err, sizeof err, "out of memory");
+    pd_model_out out;
+    if (!d || pd_model_out_build(&out, s, c->scenario, m) < 0) {
+        if (m) snprintf(err, sizeof err, "out of memory");
         pt_data_free(d);
         pt_model_free(m);
         pt_spec_free(spec);
         *result = PTP_ERR_ENGINE;
         return ptp_reply_error(id, PTP_ERR_ENGINE, err);
     }
-    pd_session tmp = *s;
-    snprintf(tmp.scenario, sizeof tmp.scenario, "%s", c->scenario);
-    char *scene = pd_scene_json(&tmp, m, pd.cfg.frame_rate_hz);
     pthread_mutex_lock(&s->lock);
     pt_data_free(s->d);
     pt_model_free(s->m);
     pt_spec_free(s->spec);
-    free(s->slot_pose);
-    free(s->scene);
     s->spec = spec;
     s->m = m;
     s->d = d;
-    s->slot_pose = pose;
-    s->scene = scene;
-    s->scene_version++;
+    pd_model_out_install(s, &out);
     s->running = 0;
     snprintf(s->scenario, sizeof s->scenario, "%s", c->scenario);
     snprintf(s->scenario_path, sizeof s->scenario_path, "%s", c->path);

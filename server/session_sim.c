@@ -31,13 +31,21 @@ static void push_event(pd_session *s, const char *name, json_t *data)
     push_out(s, m);
 }
 
-/* Copies the current state into the frame slot (latest wins) and wakes the network thread. */
-static void publish(pd_session *s)
+#define STRETCH_EVERY_S 0.25 /* wall seconds between refreshes of the O(elements) stretch metric */
+
+/* Copies the current state into the frame slot (latest wins) and wakes the network thread.
+ * `fresh`: the state changed by a command, so the slow metrics are refreshed too. */
+static void publish(pd_session *s, int fresh)
 {
     const pt_model *m = s->m;
     const pt_data *d = s->d;
+    double now = pd_now();
+    if (fresh || now - s->stretch_wall >= STRETCH_EVERY_S) {
+        s->stretch = pd_tissue_stretch(m, d);
+        s->stretch_wall = now;
+    }
     float metric[PD_NMETRIC];
-    pd_metric_values(m, d, metric);
+    pd_metric_values(m, d, s->stretch, metric);
     pthread_mutex_lock(&s->lock);
     for (int i = 0; i < m->nbody; i++) {
         float *p = s->slot_pose + 7 * i;
@@ -46,6 +54,7 @@ static void publish(pd_session *s)
     }
     s->slot_nbody = m->nbody;
     memcpy(s->slot_metric, metric, sizeof metric);
+    pd_tissue_frame_fill(&s->slot_tissue, m, d);
     s->slot_time = d->time;
     s->slot_seq++;
     pthread_mutex_unlock(&s->lock);
@@ -58,36 +67,33 @@ static int load(pd_session *s)
     pt_spec *spec = pt_spec_load(s->scenario_path, err, sizeof err);
     pt_model *m = spec ? pt_compile(spec, err, sizeof err) : NULL;
     pt_data *d = m ? pt_data_create(m) : NULL;
-    float *pose = m ? calloc((size_t)m->nbody * 7 + 1, sizeof *pose) : NULL;
-    if (m && (!d || !pose)) snprintf(err, sizeof err, "out of memory");
-    if (d && pose && s->resume_ckpt) {
+    pd_model_out out = {0};
+    int ok = d && pd_model_out_build(&out, s, s->scenario, m) == 0;
+    if (m && !ok) snprintf(err, sizeof err, "out of memory");
+    if (ok && s->resume_ckpt) {
         int rc = pt_checkpoint_decode(m, d, s->resume_ckpt, s->resume_ckpt_len);
         if (rc < 0) {
             snprintf(err, sizeof err, "checkpoint of session %u does not restore into %s: %s", s->id,
                      s->scenario, pt_strerror(rc));
-            free(pose);
-            pose = NULL;
+            ok = 0;
         }
     }
-    char *scene = pose ? pd_scene_json(s, m, pd.cfg.frame_rate_hz) : NULL;
     pthread_mutex_lock(&s->lock);
-    if (!scene) {
+    if (!ok) {
         s->state = PD_FAILED;
         snprintf(s->error, sizeof s->error, "%s", err);
     } else {
         s->spec = spec;
         s->m = m;
         s->d = d;
-        s->slot_pose = pose;
-        s->scene = scene;
-        s->scene_version++;
+        pd_model_out_install(s, &out);
         s->state = PD_READY;
         s->running = s->resume_running;
         s->sim_time = d->time;
     }
     pthread_mutex_unlock(&s->lock);
-    if (!scene) {
-        free(pose);
+    if (!ok) {
+        pd_model_out_free(&out);
         pt_data_free(d);
         pt_model_free(m);
         pt_spec_free(spec);
@@ -199,7 +205,7 @@ void *pd_session_sim_main(void *arg)
             lws_cancel_service(pd.ctx);
         }
         if ((running && t >= next_pub) || dirty) {
-            publish(s);
+            publish(s, dirty);
             next_pub = t - next_pub > frame_dt ? t + frame_dt : next_pub + frame_dt;
             dirty = 0;
         }

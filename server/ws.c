@@ -48,17 +48,27 @@ void pd_conn_send_text(pd_conn *c, char *text) { pd_conn_send(c, pd_msg_take(c->
 
 static int mask_of(int fields) { return fields & PD_FIELD_ALL; }
 
-/* The latest frame of a session for a field set, encoding it on first use. */
+/* The latest frame of a session for a field set, encoding it on first use. The tissue blocks
+ * are built once per frame for every field set that has them, so all share one base_seq. */
 static pd_frame *frame_for(pd_session *s, int fields)
 {
     int k = mask_of(fields);
     if (s->latest[k] && s->latest_seq[k] == s->encoded_seq) return s->latest[k];
     if (s->net_state == PD_REPLAY || !s->net_pose) return s->latest[PD_FIELD_ALL];
     ptp_buf payload = {0};
+    uint64_t base = s->encoded_seq;
     if ((k & PD_FIELD_POSES) && ptp_put_poses(&payload, (uint32_t)s->net_nbody, s->net_pose) != 0) goto fail;
+    if ((k & PD_FIELD_TISSUES) &&
+        pd_tissue_stream_build(&s->tissue, &s->net_tissue, s->encoded_seq, s->net_time,
+                               pd_tissue_key_interval(pd.cfg.frame_rate_hz)) == 0 && s->tissue.blocks.len) {
+        if (ptp_buf_reserve(&payload, s->tissue.blocks.len) != 0) goto fail;
+        memcpy(payload.data + payload.len, s->tissue.blocks.data, s->tissue.blocks.len);
+        payload.len += s->tissue.blocks.len;
+        base = s->tissue.base_seq;
+    }
     if ((k & PD_FIELD_METRICS) && ptp_put_metrics(&payload, PD_NMETRIC, s->net_metric) != 0) goto fail;
-    /* no tissue in the scene: every frame is a keyframe, its own base */
-    ptp_frame_meta meta = {PTP_MSG_STATE, PTP_F_KEYFRAME, s->id, s->net_time, s->encoded_seq, s->encoded_seq};
+    ptp_frame_meta meta = {PTP_MSG_STATE, base == s->encoded_seq ? PTP_F_KEYFRAME : 0, s->id, s->net_time,
+                           s->encoded_seq, base};
     ptp_packed pk;
     if (ptp_pack(&meta, payload.data, payload.len, pd.cfg.zlib_level, LWS_PRE, &pk) != 0) goto fail;
     ptp_buf_free(&payload);
@@ -74,14 +84,40 @@ fail:
     return NULL;
 }
 
-static void offer_frame(pd_conn *c, pd_frame *f)
+static void drop_queued(pd_frame **slot)
+{
+    if (!*slot) return;
+    pd_frame_unref(*slot);
+    *slot = NULL;
+    atomic_fetch_add(&pd_stat.frames_dropped, 1);
+}
+
+/* Queues the newest frame for a connection (latest wins), keeping what its tissue deltas need:
+ * a client never gets a delta against a keyframe it does not hold when that keyframe is still
+ * the current one (SPEC.md 6). */
+static void offer_frame(pd_conn *c, pd_session *s, pd_frame *f)
 {
     if (!f || c->closing) return;
+    if (f->base_seq == f->seq) {
+        drop_queued(&c->pending_key);
+        c->key_seq = f->seq;
+    } else if (c->pending && c->pending->seq == f->base_seq) {
+        /* the keyframe not yet started is this delta's base: it goes first */
+        drop_queued(&c->pending_key);
+        c->pending_key = c->pending;
+        c->pending = NULL;
+    } else if (c->key_seq != f->base_seq) {
+        pd_frame *key = pd_tissue_stream_keyframe(&s->tissue, f->base_seq, s->id, pd.cfg.zlib_level, LWS_PRE);
+        if (key) {
+            drop_queued(&c->pending_key);
+            drop_queued(&c->pending);
+            c->pending_key = pd_frame_ref(key);
+            c->key_seq = key->seq;
+        }
+    }
     if (c->pending) {
-        pd_frame_unref(c->pending);
-        atomic_fetch_add(&pd_stat.frames_dropped, 1);
+        drop_queued(&c->pending);
         if (++c->skipped > pd.cfg.slow_viewer_frames) {
-            c->pending = NULL;
             atomic_fetch_add(&pd_stat.viewers_dropped, 1);
             pd_conn_close(c, PD_CLOSE_TOO_SLOW, "too slow: frames not taken");
             return;
@@ -108,10 +144,11 @@ void pd_conn_subscribe(pd_conn *c, pd_session *s, int fields, double rate_hz)
     c->fields = fields;
     c->rate_hz = rate_hz;
     c->last_frame_t = 0;
+    c->key_seq = 0; /* frames of another session or field set hold no keyframe of these */
     if (s->net_scene) {
         c->scene_version = s->net_scene_version;
         pd_conn_send_text(c, scene_event(s));
-        offer_frame(c, frame_for(s, fields));
+        offer_frame(c, s, frame_for(s, fields));
     }
 }
 
@@ -146,6 +183,8 @@ static void service_session(pd_session *s)
                 s->net_nbody = s->slot_nbody;
             }
             memcpy(s->net_metric, s->slot_metric, sizeof s->net_metric);
+            /* out of memory: the stream goes on with the tissue of the last frame copied */
+            pd_tissue_frame_copy(&s->net_tissue, &s->slot_tissue);
         }
     }
     if (s->scene_version != s->net_scene_version && s->scene) {
@@ -153,6 +192,15 @@ static void service_session(pd_session *s)
         s->net_scene = strdup(s->scene);
         s->net_scene_version = s->scene_version;
         scene_changed = 1;
+        /* the meshes behind the new scene's mesh_url, served by http.c */
+        for (int i = 0; i < s->net_nmesh; i++) free(s->net_mesh[i]);
+        for (int i = 0; i < s->nmesh; i++) {
+            s->net_mesh[i] = s->mesh[i];
+            s->net_mesh_len[i] = s->mesh_len[i];
+            s->mesh[i] = NULL;
+        }
+        s->net_nmesh = s->nmesh;
+        s->nmesh = 0;
     }
     char error[sizeof s->error];
     memcpy(error, s->error, sizeof error);
@@ -198,11 +246,12 @@ static void service_session(pd_session *s)
     if (!new_frame) return;
     if (has_packed) {
         pd_frame *f = pd_frame_new(&packed);
-        for (int k = 0; k < 4; k++) {
+        for (int k = 0; k < PD_NMASK; k++) {
             pd_frame_unref(s->latest[k]);
             s->latest[k] = pd_frame_ref(f);
             s->latest_seq[k] = s->encoded_seq;
         }
+        pd_tissue_stream_replayed(&s->tissue, f);
         pd_frame_unref(f);
     }
     if (s->rec) {
@@ -223,7 +272,7 @@ static void service_session(pd_session *s)
             continue;
         }
         c->last_frame_t = now;
-        offer_frame(c, frame_for(s, c->fields));
+        offer_frame(c, s, frame_for(s, c->fields));
     }
 }
 
@@ -248,10 +297,11 @@ static int write_next(pd_conn *c)
         pd_msg_free(m);
         if (n < (int)len) return -1;
         atomic_fetch_add(&pd_stat.bytes_sent, len);
-    } else if (c->cur || c->pending) {
+    } else if (c->cur || c->pending_key || c->pending) {
         if (!c->cur) {
-            c->cur = c->pending;
-            c->pending = NULL;
+            pd_frame **next = c->pending_key ? &c->pending_key : &c->pending;
+            c->cur = *next;
+            *next = NULL;
             c->cur_msg = 0;
             c->skipped = 0;
         }
@@ -266,7 +316,7 @@ static int write_next(pd_conn *c)
             atomic_fetch_add(&pd_stat.frames_sent, 1);
         }
     }
-    if (c->q.head || c->cur || c->pending || c->closing) lws_callback_on_writable(c->wsi);
+    if (c->q.head || c->cur || c->pending_key || c->pending || c->closing) lws_callback_on_writable(c->wsi);
     return 0;
 }
 
@@ -291,6 +341,7 @@ static void conn_release(pd_conn *c)
     if (s) s->nviewers--;
     pd_msgq_clear(&c->q);
     pd_frame_unref(c->cur);
+    pd_frame_unref(c->pending_key);
     pd_frame_unref(c->pending);
     pd_frame_unref(c->deferred);
     ptp_buf_free(&c->rx);
@@ -363,8 +414,9 @@ int pd_ws_callback(struct lws *wsi, enum lws_callback_reasons reason, void *user
         return write_next(c);
     case LWS_CALLBACK_TIMER:
         if (c->deferred) {
+            pd_session *s = pd_find_session(c->session);
             c->last_frame_t = pd_now();
-            offer_frame(c, c->deferred);
+            if (s) offer_frame(c, s, c->deferred);
             pd_frame_unref(c->deferred);
             c->deferred = NULL;
         }

@@ -76,7 +76,8 @@ async def load_set_get():
         rc, out, _ = await ctl(d, "get", "params")
         assert rc == 0 and len(out.splitlines()) == len(params) and K_FLEX in out
         rc, out, _ = await ctl(d, "scenarios")
-        assert rc == 0 and out.split() == ["neck-bench.json"], out
+        listed = sorted(n for n in os.listdir(d.cfg["scenario_dir"]) if n.endswith(".json") and not n.startswith("."))
+        assert rc == 0 and out.split() == listed and "neck-bench.json" in listed, out
         await c.close()
 
 

@@ -9,7 +9,7 @@ TMPDIR=$(mktemp -d)
 trap 'rm -rf "$TMPDIR"' EXIT
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1
 rc=0
-for t in control roles limits persist lws js; do
+for t in control roles limits persist lws js tissue; do
   f=$root/tests/integration/server_${t}_test.py
   [ -x "$f" ] || f=$root/tests/integration/server_${t}_test.sh
   "$f" | sed 's/^\(PASS\|FAIL\) \([^ :]*\)/\1 asan\/\2/' || rc=1
