@@ -56,19 +56,42 @@ test('events_matched_to_cardinal_movements', () => {
   eq(movementOf({ event: 'state', data: { change: 'start' } }), null, 'other events');
 });
 
+const TETRA = { nodes: [0, 0, 0, 0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.01], triangles: [0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3] };
+
 test('tissue_moves_by_its_displacements_and_colours_by_magnitude', () => {
   const t = new Tissue({ id: 3 });
-  t.setMesh({ nodes: [0, 0, 0, 0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.01], triangles: [0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3] }, 'tetrahedron');
+  t.setMesh(TETRA, 'tetrahedron');
+  eq(Array.from(t.mesh.geometry.attributes.color.array), [0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1], 'at rest: all blue');
   // node 1 moves by (1.2, 0, 1.6) mm: |u| = 2 mm, half the 4 mm colour scale
-  const max = t.update(Float32Array.from([0, 0, 0, 0.0012, 0, 0.0016, 0, 0, 0, 0, 0, 0]), 0.004);
+  t.receive(Float32Array.from([0, 0, 0, 0.0012, 0, 0.0016, 0, 0, 0, 0, 0, 0]));
+  const max = t.redraw(0.004);
   if (Math.abs(max - 0.002) > 1e-9) throw new Error(`max |u| ${max}`);
   const pos = Array.from(t.mesh.geometry.attributes.position.array.slice(3, 6), (v) => Number(v.toFixed(6)));
   eq(pos, [0.0112, 0, 0.0016], 'moved node');
   const col = Array.from(t.mesh.geometry.attributes.color.array, (v) => Number(v.toFixed(3)));
   eq(col, [0, 0, 1, 0, 1, 0, 0, 0, 1, 0, 0, 1], 'colours');
+  // drawn once: a second redraw without new displacements changes nothing, unless asked again
+  eq([t.redraw(0.002), t.updates], [max, 1], 'redraw of the same displacements');
+  eq(Number(t.redraw(0.002, true).toFixed(4)), 0.002, 'recoloured for another scale');
+  eq(Array.from(t.mesh.geometry.attributes.color.array.slice(3, 6)), [1, 0, 0], 'the top of a 2 mm scale');
+  const s = t.status();
+  eq([s.loaded, s.updates, Number(s.maxDispMm.toFixed(3)), s.maxRed], [true, 2, 2, 1], 'status');
   // A displacement block of another size (a different mesh) leaves the tissue as it was.
-  eq(t.update(new Float32Array(6), 0.004), max, 'mismatched block');
+  t.receive(new Float32Array(6));
+  eq(t.redraw(0.004), max, 'mismatched block');
   eq(Number(t.mesh.geometry.attributes.position.array[3].toFixed(6)), 0.0112, 'position after a mismatched block');
+});
+
+test('tissue_draws_what_arrived_before_its_mesh', () => {
+  const t = new Tissue({ id: 0, nnode: 4 });
+  t.receive(Float32Array.from([0, -0.001, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]));
+  eq(t.redraw(0.001), 0, 'nothing to draw on before the mesh');
+  t.setMesh(TETRA, 'tetrahedron');
+  eq(Number(t.redraw(0.001).toFixed(6)), 0.001, 'drawn once the mesh is there');
+  eq(Number(t.mesh.geometry.attributes.position.array[1].toFixed(6)), -0.001, 'node 0 moved down');
+  let refused = '';
+  try { new Tissue({ id: 1, nnode: 5 }).setMesh(TETRA, 'tetrahedron'); } catch (e) { refused = e.message; }
+  if (!/4 nodes, the scene says 5/.test(refused)) throw new Error(`a mesh with the wrong node count: "${refused}"`);
 });
 
 process.exit(failed ? 1 : 0);

@@ -289,5 +289,8 @@ window.partus = {
   dropConnection: () => conn.drop(),
 };
 
+// The soft tissues as drawn (tissues.js), for scripts and tests.
+Object.defineProperty(window.partus, 'tissues', { get: () => view.tissueStatus() });
+
 conn.start();
 requestAnimationFrame(tick);

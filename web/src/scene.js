@@ -75,13 +75,14 @@ export class SceneView {
       this.root.add(obj);
       this.bodies.push(obj);
     }
+    this.legendMax = 0;
     for (const t of desc.tissues || []) {
       const tissue = new Tissue(t);
       this.tissues.set(t.id, tissue);
       this.root.add(tissue.group);
-      if (t.mesh_url) tissue.load(t.mesh_url).then(() => { this.dirty = true; }, this.onError);
+      if (t.mesh_url) tissue.load(t.mesh_url).then(() => this.tissueLoaded(), this.onError);
     }
-    this.legend.hidden = this.tissues.size === 0;
+    if (this.tissues.size) drawLegend(this.legend, 1);
     this.applyVisibility();
     this.framed = false;
     this.dirty = true;
@@ -90,7 +91,33 @@ export class SceneView {
   applyVisibility() {
     for (const b of this.bodies) b.visible = b.userData.bone ? this.show.bones : this.show.fetus;
     for (const t of this.tissues.values()) t.group.visible = this.show.tissues;
+    this.legend.hidden = this.tissues.size === 0 || !this.show.tissues;
+    this.drawTissues();
     this.dirty = true;
+  }
+
+  // A mesh arrived: draw the newest displacements on it and frame the view again with it.
+  tissueLoaded() {
+    this.drawTissues();
+    this.frameBounds();
+    this.dirty = true;
+  }
+
+  // Draws the shown tissues' newest displacements. The legend's top only grows (in 1 mm steps)
+  // so colours stay comparable across frames; when it grows, the tissues are coloured again.
+  drawTissues() {
+    const shown = [...this.tissues.values()].filter((t) => t.group.visible);
+    const scale = () => Math.max(this.legendMax, 1e-3);
+    const max = Math.max(0, ...shown.map((t) => t.redraw(scale())));
+    if (max <= this.legendMax) return;
+    this.legendMax = Math.ceil(max * 1000) / 1000;
+    drawLegend(this.legend, this.legendMax * 1000);
+    for (const t of shown) t.redraw(scale(), true);
+  }
+
+  tissueStatus() {
+    return { shown: this.show.tissues, legendMaxMm: 1000 * this.legendMax, legendShown: !this.legend.hidden, simTime: this.drawnTime,
+             list: [...this.tissues.values()].map((t) => t.status()) };
   }
 
   setShown(what, on) { this.show[what] = on; this.applyVisibility(); }
@@ -110,17 +137,12 @@ export class SceneView {
         o.userData.material.emissive.setRGB(0.8 * glow, 0.05 * glow, 0.05 * glow);
       }
     }
-    let max = 0;
-    const scale = Math.max(this.legendMax, 1e-3);
     for (const [id, disp] of frame.displacements || []) {
       const t = this.tissues.get(id);
-      if (t && disp && this.show.tissues) max = Math.max(max, t.update(disp, scale));
+      if (t && disp) t.receive(disp);
     }
-    // The legend's top only grows (in 1 mm steps) so colours stay comparable across frames.
-    if (max > this.legendMax) {
-      this.legendMax = Math.ceil(max * 1000) / 1000;
-      drawLegend(this.legend, this.legendMax * 1000);
-    }
+    this.drawTissues();
+    this.drawnTime = frame.header.simTime;
     // The camera frames the bodies where the first frame puts them.
     if (!this.framed) { this.framed = true; this.frameBounds(); }
     if (this.follow) this.followBody();
