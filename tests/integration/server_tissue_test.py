@@ -298,6 +298,24 @@ async def fields_choose_the_tissues():
             await c.close()
 
 
+async def a_slow_subscription_never_misses_its_keyframe():
+    with Daemon(scenario=SCENARIO) as d:
+        full = await Client.connect(d.url(role="viewer"))
+        await full.ok("subscribe")
+        slow = await Client.connect(d.url(role="viewer"))
+        await slow.ok("subscribe", {"rate_hz": 2})
+        # about 2.5 keyframe intervals: most keyframes fall between the slow viewer's frames
+        await slow.wait_for(lambda: len(slow.frames) >= 10, 60, "10 frames at 2 Hz")
+        ts, tf = decode_all(slow), decode_all(full)
+        assert not ts.undecodable, ts.undecodable
+        caught_up = [f for f in slow.frames[1:] if f["flags"] & 1 and f["poses"] is None]
+        assert caught_up, "every keyframe happened to be a 2 Hz frame"
+        assert all(tf.decoded.get(f["seq"], {}) in ({}, ts.decoded[f["seq"]]) for f in slow.frames)
+        print(f"# 2 Hz viewer: {len(slow.frames)} frames, {len(caught_up)} keyframes sent to catch up")
+        await full.close()
+        await slow.close()
+
+
 async def bandwidth_stays_bounded():
     with Daemon(scenario=SCENARIO) as d:
         c = await Client.connect(d.url(role="viewer"))
@@ -438,5 +456,6 @@ async def a_recording_replays_decodable_tissue():
 
 run_cases("server_tissue", [scene_lists_the_tissue_and_serves_its_mesh, paused_frame_matches_the_engine,
                             deltas_of_a_running_scene_decode, late_joiner_gets_a_keyframe_first,
-                            fields_choose_the_tissues, bandwidth_stays_bounded, large_tissue_frames_are_chunked,
+                            fields_choose_the_tissues, a_slow_subscription_never_misses_its_keyframe,
+                            bandwidth_stays_bounded, large_tissue_frames_are_chunked,
                             model_swap_restarts_the_tissue_stream, a_recording_replays_decodable_tissue])
