@@ -3,6 +3,7 @@
 #include "daemon.h"
 #include "tissue_mesh.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 
 int pd_model_out_build(pd_model_out *o, pd_session *s, const char *scenario, const pt_model *m)
@@ -12,6 +13,9 @@ int pd_model_out_build(pd_model_out *o, pd_session *s, const char *scenario, con
     if (!o->pose || pd_tissue_frame_init(&o->tissue, m, ++s->model_gen) < 0) goto fail;
     o->scene = pd_scene_json(s->id, scenario, m, pd.cfg.frame_rate_hz);
     if (!o->scene) goto fail;
+    if (pt_tissue_count(m) > o->tissue.n)
+        fprintf(stderr, "partusd: session %u: %s has %d soft tissues; frames carry the first %d\n", s->id, scenario,
+                pt_tissue_count(m), o->tissue.n);
     for (; o->nmesh < o->tissue.n; o->nmesh++)
         if (!(o->mesh[o->nmesh] = pd_tissue_mesh_json(m, o->nmesh, &o->mesh_len[o->nmesh]))) goto fail;
     return 0;
