@@ -10,7 +10,8 @@
  *                                             500 viewers watch (1 = it keeps real time)
  *   stream.net_cpu_us_per_frame.<N>_viewers   CPU time of partusd's network thread per frame
  *                                             delivered to a viewer (independent of other load)
- * Scenarios measured: neck_bench, and labour when assets/scenarios/labour.json exists. */
+ * Scenarios measured: neck_bench, tissue_demo (a sphere on soft tissue: poses, metrics and tissue
+ * keyframes / deltas), and labour when assets/scenarios/labour.json exists. */
 #include "partus/proto.h"
 
 #include <jansson.h>
@@ -249,6 +250,20 @@ static void bytes_per_viewer(int port, const char *token, unsigned session, cons
     pump(0.2);
 }
 
+/* Bytes per viewer of another scenario, in a session of its own while it runs. */
+static void other_scenario(int port, const char *file, const char *key)
+{
+    char a[96];
+    snprintf(a, sizeof a, "{\"scenario\":\"%s\"}", file);
+    json_t *r = call("load_scenario", a, NULL);
+    if (!r) return;
+    unsigned s = (unsigned)json_integer_value(json_object_get(r, "session"));
+    snprintf(a, sizeof a, "{\"session\":%u}", s);
+    call("start", a, NULL);
+    bytes_per_viewer(port, "bench-viewer-token", s, key);
+    call("close_session", a, NULL);
+}
+
 int main(void)
 {
     const char *build = getenv("PARTUS_BUILD") ? getenv("PARTUS_BUILD") : "build";
@@ -301,17 +316,8 @@ int main(void)
     }
 
     bytes_per_viewer(port, "bench-viewer-token", 1, "neck_bench");
-    if (access("assets/scenarios/labour.json", R_OK) == 0) {
-        json_t *r = call("load_scenario", "{\"scenario\":\"labour.json\"}", NULL);
-        if (r) {
-            unsigned s = (unsigned)json_integer_value(json_object_get(r, "session"));
-            char a[64];
-            snprintf(a, sizeof a, "{\"session\":%u}", s);
-            call("start", a, NULL);
-            bytes_per_viewer(port, "bench-viewer-token", s, "labour");
-            call("close_session", a, NULL);
-        }
-    }
+    if (access("assets/scenarios/labour.json", R_OK) == 0) other_scenario(port, "labour.json", "labour");
+    other_scenario(port, "tissue-demo.json", "tissue_demo");
 
     double rtt[300];
     for (int i = 0; i < 300; i++) call("get_state", "{\"session\":1}", &rtt[i]);
