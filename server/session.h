@@ -61,6 +61,7 @@ typedef struct pd_session {
     size_t mesh_len[PTP_MAX_TISSUES];
     int nmesh;
     uint64_t scene_version;
+    char *replay_view;        /* replay: the latest view event read from the file, taken by the net thread */
     int state;                /* enum pd_session_state */
     char error[2048];
     int running;
@@ -102,6 +103,7 @@ typedef struct pd_session {
     uint64_t latest_seq[PD_NMASK];
     int nviewers;
     struct pd_record *rec;
+    char *view;               /* the latest "view" event text (set_view), NULL until one is set */
     int reaped;               /* to be removed after this service pass */
 } pd_session;
 

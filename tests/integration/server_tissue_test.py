@@ -257,9 +257,15 @@ async def late_joiner_gets_a_keyframe_first():
                 break
         nstep = state["nstep"]
         latest = a.frames[-1]
+        view = {"position_m": [0.3, 0.2, 0.3], "target_m": [0, 0.04, 0], "up": [0, 1, 0], "fov_deg": 35}
+        await a.ok("set_view", view)
         late = await Client.connect(d.url(role="viewer"))
         await late.ok("subscribe")
-        await late.wait_for(lambda: len(late.frames) >= 2, 20, "the keyframe and the latest frame")
+        await late.wait_for(lambda: len(late.frames) >= 2 and any(e[0] == "event" and e[1]["event"] == "view" for e in late.events),
+                            20, "the keyframe, the latest frame and the view")
+        # scene, the keyframe, the latest frame, then the instructor's view
+        order = [e[1]["event"] if e[0] == "event" else "frame" for e in late.events]
+        assert order[:4] == ["scene", "frame", "frame", "view"], order
         k, f = late.frames[0], late.frames[1]
         assert k["seq"] == latest["base_seq"] and k["flags"] & 1 and not k["tissue"][0]["delta"], (k["seq"], latest["base_seq"])
         assert f["seq"] == latest["seq"] and f["base_seq"] == k["seq"], (f["seq"], f["base_seq"])
