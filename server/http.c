@@ -4,6 +4,7 @@
 #include "conn.h"
 #include "stats.h"
 #include "tissue_mesh.h"
+#include "body_mesh.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -77,6 +78,27 @@ static void metrics_text(ptp_buf *b)
         add(b, "partus_commands_total{result=\"%s\"} %llu\n", ptp_err_name((ptp_err)k), atomic_load(&pd_stat.commands[k]));
 }
 
+/* A body's collision meshes as OBJ, or a 404 that says what is missing. */
+static unsigned body_mesh(ptp_buf *b, unsigned session, unsigned body)
+{
+    pd_session *s = pd_find_session(session);
+    if (!s) {
+        add(b, "no session %u (see /api/sessions)\n", session);
+        return HTTP_STATUS_NOT_FOUND;
+    }
+    unsigned k = PD_BODY_DOC + body;
+    if (body >= (unsigned)(PD_MAX_DOCS - PD_BODY_DOC) || !s->net_mesh[k]) {
+        add(b, "session %u has no mesh for body %u (see the scene's bodies)\n", session, body);
+        return HTTP_STATUS_NOT_FOUND;
+    }
+    size_t n = s->net_mesh_len[k];
+    if (ptp_buf_reserve(b, n + 1) == 0) {
+        memcpy(b->data + b->len, s->net_mesh[k], n);
+        b->len += n;
+    }
+    return HTTP_STATUS_OK;
+}
+
 /* A tissue mesh of a session, or a 404 that says what is missing. */
 static unsigned tissue_mesh(ptp_buf *b, unsigned session, unsigned tissue)
 {
@@ -127,6 +149,9 @@ int pd_http_callback(struct lws *wsi, enum lws_callback_reasons reason, void *us
             json_decref(o);
             add(&body, "%s\n", t ? t : "{}");
             free(t);
+        } else if (pd_body_mesh_path(uri, &session, &tissue)) {
+            status = body_mesh(&body, session, tissue);
+            if (status == HTTP_STATUS_OK) type = "model/obj";
         } else if (pd_tissue_mesh_path(uri, &session, &tissue)) {
             status = tissue_mesh(&body, session, tissue);
             if (status == HTTP_STATUS_OK) type = "application/json";

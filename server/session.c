@@ -61,8 +61,8 @@ void pd_session_free(pd_session *s)
     free(s->replay_view);
     json_decref(s->load_id);
     free(s->scene);
-    for (int i = 0; i < s->nmesh; i++) free(s->mesh[i]);
-    for (int i = 0; i < s->net_nmesh; i++) free(s->net_mesh[i]);
+    for (int i = 0; i < PD_MAX_DOCS; i++) free(s->mesh[i]);
+    for (int i = 0; i < PD_MAX_DOCS; i++) free(s->net_mesh[i]);
     pd_tissue_frame_free(&s->slot_tissue);
     pd_tissue_frame_free(&s->net_tissue);
     pd_tissue_stream_free(&s->tissue);

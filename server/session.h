@@ -22,6 +22,10 @@
 
 enum pd_session_state { PD_LOADING, PD_READY, PD_FAILED, PD_REPLAY };
 
+/* Documents a session serves over HTTP: the tissue meshes, then one per body. */
+#define PD_BODY_DOC PTP_MAX_TISSUES
+#define PD_MAX_DOCS (PD_BODY_DOC + 32)
+
 typedef struct pd_cmd {
     struct pd_cmd *next;
     uint64_t conn;
@@ -57,8 +61,9 @@ typedef struct pd_session {
     ptp_packed slot_packed;   /* replay: a frame already encoded (moved out by the net thread) */
     int slot_has_packed;
     char *scene;              /* scene description (JSON object text), replaced on model swap */
-    char *mesh[PTP_MAX_TISSUES]; /* tissue meshes served over HTTP (JSON text), replaced with the scene */
-    size_t mesh_len[PTP_MAX_TISSUES];
+    char *mesh[PD_MAX_DOCS];  /* documents behind the scene's mesh_url, replaced with the scene:
+                                 tissue i's mesh (JSON) at i < nmesh, body b's (OBJ) at PD_BODY_DOC + b */
+    size_t mesh_len[PD_MAX_DOCS];
     int nmesh;
     uint64_t scene_version;
     char *replay_view;        /* replay: the latest view event read from the file, taken by the net thread */
@@ -91,8 +96,8 @@ typedef struct pd_session {
     double net_time;
     char *net_scene;          /* copy of scene */
     uint64_t net_scene_version;
-    char *net_mesh[PTP_MAX_TISSUES]; /* taken over from mesh with the scene */
-    size_t net_mesh_len[PTP_MAX_TISSUES];
+    char *net_mesh[PD_MAX_DOCS]; /* taken over from mesh with the scene */
+    size_t net_mesh_len[PD_MAX_DOCS];
     int net_nmesh;
     pd_tissue_frame net_tissue;  /* copy of slot_tissue */
     pd_tissue_stream tissue;     /* keyframes and deltas of the tissue blocks */
@@ -133,8 +138,8 @@ typedef struct {
     float *pose;
     pd_tissue_frame tissue;
     char *scene;
-    char *mesh[PTP_MAX_TISSUES];
-    size_t mesh_len[PTP_MAX_TISSUES];
+    char *mesh[PD_MAX_DOCS];
+    size_t mesh_len[PD_MAX_DOCS];
     int nmesh;
 } pd_model_out;
 /* Builds it for model m of scenario `scenario` in session s. 0, or -1 when out of memory. */

@@ -2,6 +2,7 @@
  * that publishing a frame afterwards allocates nothing, and swapped into the session at once. */
 #include "daemon.h"
 #include "tissue_mesh.h"
+#include "body_mesh.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,6 +19,10 @@ int pd_model_out_build(pd_model_out *o, pd_session *s, const char *scenario, con
                 pt_tissue_count(m), o->tissue.n);
     for (; o->nmesh < o->tissue.n; o->nmesh++)
         if (!(o->mesh[o->nmesh] = pd_tissue_mesh_json(m, o->nmesh, &o->mesh_len[o->nmesh]))) goto fail;
+    for (int b = 0; b < m->nbody && PD_BODY_DOC + b < PD_MAX_DOCS; b++) {
+        o->mesh[PD_BODY_DOC + b] = pd_body_mesh_obj(m, b, &o->mesh_len[PD_BODY_DOC + b]);
+        if (!o->mesh[PD_BODY_DOC + b] && o->mesh_len[PD_BODY_DOC + b]) goto fail;
+    }
     return 0;
 fail:
     pd_model_out_free(o);
@@ -29,11 +34,11 @@ void pd_model_out_install(pd_session *s, pd_model_out *o)
     free(s->slot_pose);
     pd_tissue_frame_free(&s->slot_tissue);
     free(s->scene);
-    for (int i = 0; i < s->nmesh; i++) free(s->mesh[i]);
+    for (int i = 0; i < PD_MAX_DOCS; i++) free(s->mesh[i]);
     s->slot_pose = o->pose;
     s->slot_tissue = o->tissue;
     s->scene = o->scene;
-    for (int i = 0; i < o->nmesh; i++) {
+    for (int i = 0; i < PD_MAX_DOCS; i++) {
         s->mesh[i] = o->mesh[i];
         s->mesh_len[i] = o->mesh_len[i];
     }
@@ -47,6 +52,6 @@ void pd_model_out_free(pd_model_out *o)
     free(o->pose);
     pd_tissue_frame_free(&o->tissue);
     free(o->scene);
-    for (int i = 0; i < o->nmesh; i++) free(o->mesh[i]);
+    for (int i = 0; i < PD_MAX_DOCS; i++) free(o->mesh[i]);
     *o = (pd_model_out){0};
 }

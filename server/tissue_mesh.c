@@ -1,8 +1,8 @@
 /* Tissue entries of the scene description and the mesh documents behind their mesh_url. */
 #include "tissue_mesh.h"
 #include "tissue_frame.h"
+#include "api_path.h"
 
-#include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,22 +44,7 @@ char *pd_tissue_mesh_json(const pt_model *m, int i, size_t *len)
     return text;
 }
 
-/* Reads a decimal number without sign or spaces; the position after it, or NULL. */
-static const char *number(const char *p, unsigned *out)
-{
-    if (!isdigit((unsigned char)*p)) return NULL;
-    char *end;
-    unsigned long v = strtoul(p, &end, 10);
-    if (v > 0xffffffffUL || end - p > 10) return NULL;
-    *out = (unsigned)v;
-    return end;
-}
-
 int pd_tissue_mesh_path(const char *uri, unsigned *session, unsigned *tissue)
 {
-    static const char mid[] = "/tissues/", tail[] = ".json";
-    const char *p = strncmp(uri, MESH_PREFIX, strlen(MESH_PREFIX)) == 0 ? number(uri + strlen(MESH_PREFIX), session) : NULL;
-    if (!p || strncmp(p, mid, strlen(mid)) != 0) return 0;
-    p = number(p + strlen(mid), tissue);
-    return p && strcmp(p, tail) == 0;
+    return pd_api_path(uri, "tissues", ".json", session, tissue);
 }

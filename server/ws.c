@@ -211,8 +211,8 @@ static void service_session(pd_session *s)
         s->net_scene_version = s->scene_version;
         scene_changed = 1;
         /* the meshes behind the new scene's mesh_url, served by http.c */
-        for (int i = 0; i < s->net_nmesh; i++) free(s->net_mesh[i]);
-        for (int i = 0; i < s->nmesh; i++) {
+        for (int i = 0; i < PD_MAX_DOCS; i++) free(s->net_mesh[i]);
+        for (int i = 0; i < PD_MAX_DOCS; i++) {
             s->net_mesh[i] = s->mesh[i];
             s->net_mesh_len[i] = s->mesh_len[i];
             s->mesh[i] = NULL;

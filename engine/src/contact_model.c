@@ -4,6 +4,8 @@
 #include "contact_model.h"
 #include "anatomy_source.h"
 #include "partus/model.h"
+#include "partus/contact.h"
+#include "partus/error.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -174,4 +176,20 @@ size_t contact_arena_bytes(const pt_model *m)
 {
     if (!m->contact) return 0;
     return (size_t)m->contact->cand_cap * sizeof(int) + PT_MANIFOLD_RAW_MAX * sizeof(pt_contact_raw) + 3 * 64;
+}
+
+int pt_contact_mesh_count(const pt_model *m) { return m->contact ? m->contact->nmesh : 0; }
+
+int pt_contact_mesh_get(const pt_model *m, int i, pt_contact_mesh_info *out)
+{
+    if (i < 0 || i >= pt_contact_mesh_count(m)) return PT_ERANGE;
+    const pt_contact_mesh *cm = &m->contact->mesh[i];
+    out->body = cm->body;
+    memcpy(out->pos, cm->pos, sizeof out->pos);
+    memcpy(out->quat, cm->quat, sizeof out->quat);
+    out->nvert = cm->mesh.nvert;
+    out->ntri = cm->mesh.ntri;
+    out->vert = cm->mesh.vert;
+    out->tri = cm->mesh.tri;
+    return PT_OK;
 }

@@ -22,4 +22,18 @@ int pt_contact_count(const pt_model *m, const pt_data *d);
 /* Contact i (0 <= i < pt_contact_count); PT_ERANGE when i is out of range. */
 int pt_contact_get(const pt_model *m, const pt_data *d, int i, pt_contact *out);
 
+/* The collision meshes of the model (the contact section's meshes), for export and the viewer.
+ * Vertices are in the mesh frame, which sits at pos, quat in the frame of the body carrying it. */
+typedef struct {
+    int body;
+    double pos[3], quat[4];
+    int nvert, ntri;
+    const double *vert;     /* nvert x 3, m */
+    const int *tri;         /* ntri x 3, counter-clockwise seen from outside */
+} pt_contact_mesh_info;
+
+int pt_contact_mesh_count(const pt_model *m);
+/* Mesh i (0 <= i < pt_contact_mesh_count); PT_ERANGE otherwise. Pointers live with the model. */
+int pt_contact_mesh_get(const pt_model *m, int i, pt_contact_mesh_info *out);
+
 #endif
