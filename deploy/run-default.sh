@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# make run: partusd on the default scenario (the neck bench), in the foreground.
+# make run: partusd on the default scenario (the labour scene), in the foreground.
 #   deploy/run-default.sh BUILD_DIR        PARTUS_PORT=8080 by default; Ctrl-C stops it cleanly.
 # Writes BUILD_DIR/partusd-run.json with a fresh instructor token on every start; students use
 # the plain URL (read-only viewers), instructors the URL with the token.
@@ -24,4 +24,4 @@ JSON
 echo "partus: viewer (read-only)  http://127.0.0.1:$port/"
 echo "partus: instructor          http://127.0.0.1:$port/?token=$token"
 echo "partus: health and metrics  http://127.0.0.1:$port/healthz  http://127.0.0.1:$port/metrics"
-exec "$build/partusd" --config "$build/partusd-run.json" --scenario neck-bench.json
+exec "$build/partusd" --config "$build/partusd-run.json" --scenario labour-lot.json
