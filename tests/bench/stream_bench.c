@@ -11,7 +11,7 @@
  *   stream.net_cpu_us_per_frame.<N>_viewers   CPU time of partusd's network thread per frame
  *                                             delivered to a viewer (independent of other load)
  * Scenarios measured: neck_bench, tissue_demo (a sphere on soft tissue: poses, metrics and tissue
- * keyframes / deltas), and labour when assets/scenarios/labour.json exists. */
+ * keyframes / deltas) and labour (the default labour scene, labour-lot.json). */
 #include "partus/proto.h"
 
 #include <jansson.h>
@@ -316,7 +316,7 @@ int main(void)
     }
 
     bytes_per_viewer(port, "bench-viewer-token", 1, "neck_bench");
-    if (access("assets/scenarios/labour.json", R_OK) == 0) other_scenario(port, "labour.json", "labour");
+    other_scenario(port, "labour-lot.json", "labour");
     other_scenario(port, "tissue-demo.json", "tissue_demo");
 
     double rtt[300];
