@@ -408,9 +408,10 @@ async def model_swap_restarts_the_tissue_stream():
         assert all(f["tissue"] == [] and f["flags"] & 1 for f in c.frames[n + 1:])
         code, text = http_error(d, url)
         assert code == 404 and "no tissue 0" in text, (code, text)
+        # counted before the load: the new model's first frame may arrive with its scene event
+        n = len(c.frames)
         await c.ok("load_scenario", {"session": 1, "scenario": SCENARIO})
         await c.wait_for(lambda: c.scene()["tissues"] != [], 20, "the tissue scene again")
-        n = len(c.frames)
         await c.ok("step", {"n": 500})
         await c.wait_for(lambda: abs(c.frames[-1]["time"] - 0.5) < 1e-9, 20, "the stepped frame")
         after = [f for f in c.frames[n:] if f["tissue"]]
