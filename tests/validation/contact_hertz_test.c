@@ -3,11 +3,11 @@
  *
  * Set-up. A quarter of the block (x, y >= 0, z <= 0; the symmetry planes x = 0 and y = 0 held
  * normally) of compressible Neo-Hookean material with G = 66 kPa (the thesis's shear modulus) and
- * nu = 0.3. Hertz's formula holds for any nu, and linear tetrahedra lock as nu nears 1/2 (the
- * thesis's 0.47 is a matter for the element, not the contact), so a moderate nu tests the
- * contact. The sphere (R = 50 mm) is pressed down delta = 0.01 R, so a = R/10 and strains are a
- * few per cent; displacement control. The block is L = 100 a wide and deep, base fixed, sides
- * and top free.
+ * nu = 0.3. Hertz's formula holds for any nu, and linear tetrahedra lock as nu nears 1/2, so a
+ * moderate nu tests the contact rather than the element (at the thesis's 0.47 the meshes below
+ * give F/Hertz 1.43, 1.20, 1.12, 1.07: converging, but only about as 1/n). The sphere
+ * (R = 50 mm) is pressed down delta = 0.01 R, so a = R/10 and strains are a few per cent;
+ * displacement control. The block is L = 100 a wide and deep, base fixed, sides and top free.
  *
  * Mesh. A box of side b = 2a at the contact with n^3 cells, then shells of prisms, each the
  * box's outer faces scaled about the first contact point, out to L: cells shrink towards the
@@ -28,8 +28,8 @@
  *
  * Tolerances. The error must fall with every refinement, and the finest mesh (n = 8) must be
  * within 4% of Hertz: its budget is the discretisation (the last refinement moves F by 1.2%,
- * the changes shrinking as n^-2, so ~2% remains), the finite block (F at L/2 is measured: its
- * shift from L/2 to L, 0.8%, bounds the shift from L to an infinite block, as it goes as a/L),
+ * the changes shrinking as n^-2, so ~2% remains), the finite block (F at L/2 is measured; the
+ * effect goes as a/L, so its shift from L/2 to L, 0.8%, is also the shift from L to no bounds),
  * large deformation (0.2%, below) and the sphere against Hertz's paraboloid (0.1% at a/R = 0.1
  * by Sneddon's sphere solution). The Richardson extrapolation of the last three meshes removes
  * the discretisation and must be within 2.5% of Hertz (block and deformation, 1%, plus the
