@@ -175,6 +175,7 @@ static press_result press(const pt_tetmesh *mesh, double delta, double seed)
 {
     press_result res = {mesh->nelem, 0, 0, 0, 0, 0};
     int nn = mesh->nnode;
+    if (nn < 1) return res;
     double zmin = 0, side = 0;
     for (int i = 0; i < nn; i++) zmin = fmin(zmin, mesh->node[3 * i + 2]), side = fmax(side, mesh->node[3 * i]);
     unsigned char *in = calloc((size_t)nn, 1);
