@@ -35,6 +35,7 @@ struct pd_conn {
     double rate_hz, last_frame_t;
     uint64_t scene_version;
     int view_after_frame;     /* the session's view goes out once the frame being sent is complete */
+    int view_after_scene;     /* subscribed before the session had a scene: the view waits for it */
     /* closing */
     int closing;
     int close_code;

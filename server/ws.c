@@ -153,8 +153,9 @@ void pd_conn_subscribe(pd_conn *c, pd_session *s, int fields, double rate_hz)
     if (s->view) {
         /* the instructor's latest view follows the frames just offered (after a half-written
          * older frame, if any, and the tissue keyframe the latest frame needs); without a frame to
-         * wait for it goes at once */
-        if (c->pending) c->view_after_frame = 1 + (c->cur != NULL) + (c->pending_key != NULL);
+         * wait for it goes at once, and before the session has a scene it waits for the first */
+        if (!s->net_scene) c->view_after_scene = 1;
+        else if (c->pending) c->view_after_frame = 1 + (c->cur != NULL) + (c->pending_key != NULL);
         else pd_conn_send(c, pd_msg_new(c->id, s->view, strlen(s->view)));
     }
 }
@@ -291,6 +292,11 @@ static void service_session(pd_session *s)
         }
         c->last_frame_t = now;
         offer_frame(c, s, frame_for(s, c->fields));
+        if (c->view_after_scene) {
+            c->view_after_scene = 0;
+            if (c->pending) c->view_after_frame = 1 + (c->cur != NULL) + (c->pending_key != NULL);
+            else send_view(c);
+        }
     }
 }
 
