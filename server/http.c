@@ -78,6 +78,17 @@ static void metrics_text(ptp_buf *b)
         add(b, "partus_commands_total{result=\"%s\"} %llu\n", ptp_err_name((ptp_err)k), atomic_load(&pd_stat.commands[k]));
 }
 
+/* The session's document k (a mesh behind a mesh_url) as the reply body. */
+static unsigned document(ptp_buf *b, const pd_session *s, unsigned k)
+{
+    size_t n = s->net_mesh_len[k];
+    if (ptp_buf_reserve(b, n + 1) == 0) {
+        memcpy(b->data + b->len, s->net_mesh[k], n);
+        b->len += n;
+    }
+    return HTTP_STATUS_OK;
+}
+
 /* A body's collision meshes as OBJ, or a 404 that says what is missing. */
 static unsigned body_mesh(ptp_buf *b, unsigned session, unsigned body)
 {
@@ -91,12 +102,7 @@ static unsigned body_mesh(ptp_buf *b, unsigned session, unsigned body)
         add(b, "session %u has no mesh for body %u (see the scene's bodies)\n", session, body);
         return HTTP_STATUS_NOT_FOUND;
     }
-    size_t n = s->net_mesh_len[k];
-    if (ptp_buf_reserve(b, n + 1) == 0) {
-        memcpy(b->data + b->len, s->net_mesh[k], n);
-        b->len += n;
-    }
-    return HTTP_STATUS_OK;
+    return document(b, s, k);
 }
 
 /* A tissue mesh of a session, or a 404 that says what is missing. */
@@ -111,12 +117,7 @@ static unsigned tissue_mesh(ptp_buf *b, unsigned session, unsigned tissue)
         add(b, "session %u has no tissue %u (it has %d; see the scene's tissues)\n", session, tissue, s->net_nmesh);
         return HTTP_STATUS_NOT_FOUND;
     }
-    size_t n = s->net_mesh_len[tissue];
-    if (ptp_buf_reserve(b, n + 1) == 0) {
-        memcpy(b->data + b->len, s->net_mesh[tissue], n);
-        b->len += n;
-    }
-    return HTTP_STATUS_OK;
+    return document(b, s, tissue);
 }
 
 int pd_http_callback(struct lws *wsi, enum lws_callback_reasons reason, void *user, void *in, size_t len)
