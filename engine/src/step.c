@@ -112,10 +112,8 @@ void pt_step(const pt_model *m, pt_data *d)
         /* The same motion would invert the tissue again: it and the bodies pressing on it stop,
          * and for this step the tissue relaxes on its own, without contact. */
         tissue_stop(m, d);
-        int64_t warnings = d->warnings;
         pt_state_save(m, d, backup);
         if (tissue_advance(m, d, NULL, 0) != 0) pt_state_load(m, d, backup);
-        d->warnings = warnings;
     }
     age_applied_forces(d, m->dt);
     d->nstep++;
