@@ -103,6 +103,8 @@ size_t tissue_clock_len(const pt_model *m)
 
 size_t tissue_arena_bytes(const pt_model *m)
 {
-    /* world positions and their previous values for the projection, and the start-of-step poses */
-    return m->tissues ? 2 * 3 * sizeof(double) * tissue_node_len(m) + 7 * sizeof(double) * (size_t)m->nbody + 256 : 0;
+    /* world positions and their previous values for the projection, the nodes it moved, and the
+     * start-of-step poses */
+    if (!m->tissues) return 0;
+    return (2 * 3 * sizeof(double) + sizeof(int)) * tissue_node_len(m) + 7 * sizeof(double) * (size_t)m->nbody + 320;
 }

@@ -87,11 +87,12 @@ static int around_inverted(const pt_tled_model *tl, const double *u, int n)
 
 /* Projects the tissue's nodes out of each body it touches; adds each body's wrench (scaled by
  * weight) to its contact block and, when last, records the mass and centroid of the nodes in
- * contact. x, xp: world positions now and one substep earlier (work space). Returns 1 when a
- * projection inverted an element next to a node it moved (the next substep would only find
- * it, and the step's end state must be good to roll back to), else 0. */
+ * contact. x, xp: world positions now and one substep earlier, moved: node indices (work
+ * space). Returns 1 when a projection inverted an element next to a node it moved (the next
+ * substep would only find it, and the step's end state must be good to roll back to), else 0. */
 static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_tled_model *tl, double friction,
-                    const double *pose0, double frac, double hs, double weight, int last, double *x, double *xp)
+                    const double *pose0, double frac, double hs, double weight, int last, double *x, double *xp,
+                    int *moved)
 {
     int bad = 0;
     const int n = tl->nnode;
@@ -107,16 +108,19 @@ static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_t
         ptu_v3_store(c + 3, ptu_v3_madd(ptu_v3_load(c + 3), w.torque, weight));
         double mass = 0;
         pt_vec3 moment = {0, 0, 0};
+        int nmoved = 0;
         for (int i = 0; i < n; i++) {
             const double *xi = x + 3 * i;
             double *ui = u + 3 * i;
             const double *x0 = tl->x0 + 3 * i;
             if (xi[0] == x0[0] + ui[0] && xi[1] == x0[1] + ui[1] && xi[2] == x0[2] + ui[2]) continue;
             for (int k = 0; k < 3; k++) ui[k] = xi[k] - x0[k];
-            bad |= around_inverted(tl, u, i);
+            moved[nmoved++] = i;
             mass += tl->mass[i];
             moment = ptu_v3_madd(moment, ptu_v3_load(xi), tl->mass[i]);
         }
+        /* once every moved node is in place */
+        for (int k = 0; k < nmoved && !bad; k++) bad = around_inverted(tl, u, moved[k]);
         if (last && mass > 0) {
             c[6] = mass;
             ptu_v3_store(c + 7, ptu_v3_scale(moment, 1.0 / mass));
@@ -160,11 +164,12 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
                sizeof(double) * PT_TISSUE_CONTACT_STRIDE * (size_t)t->nbody);
         double *x = t->nbody ? arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode) : NULL;
         double *xp = t->nbody ? arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode) : NULL;
+        int *moved = t->nbody ? arena_take(d, sizeof(int) * (size_t)tl.nnode) : NULL;
         for (int k = 1; k <= nsub && !bad; k++) {
             bad = pt_tled_advance(&tl, &st, &w, hs) != 0;
             if (!bad && t->nbody && with_contact)
                 bad = project(m, d, t, &tl, d->param[t->param_adr + PT_TP_FRICTION], pose0, (double)k / nsub, hs,
-                        1.0 / nsub, k == nsub, x, xp);
+                        1.0 / nsub, k == nsub, x, xp, moved);
         }
         clock[0] = st.h;
         clock[1] = st.time;
