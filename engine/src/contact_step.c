@@ -83,7 +83,8 @@ static void apply_pair(rigid_system *s, int p, int *cand, pt_contact_raw *raw)
     double ra_max = ptu_convex_bound_radius(shape);
     double reach = ptu_v3_norm(ptu_v3_sub(ma.vel, mb.vel)) + ptu_v3_norm(ma.angvel) * ra_max +
                    ptu_v3_norm(mb.angvel) * (ptu_v3_norm(ptu_v3_sub(ma.pos, mb.pos)) + ra_max);
-    pt_convex_pose cp = {shape, ptu_q_unrotate(qm, ptu_v3_sub(pa, tm)), ptu_q_normalize(ptu_q_mul(ptu_q_conj(qm), qa)),
+    pt_quat qs = ptu_q_mul(qa, ptu_q_load(&m->body_shape_quat[4 * a]));
+    pt_convex_pose cp = {shape, ptu_q_unrotate(qm, ptu_v3_sub(pa, tm)), ptu_q_normalize(ptu_q_mul(ptu_q_conj(qm), qs)),
                          reach * m->dt};
     int n = ptu_collide_convex_mesh(&cp, &mesh->mesh, &mesh->bvh, cand, cm->cand_cap, raw, PT_MANIFOLD_RAW_MAX, NULL);
     for (int i = 0; i < n; i++) {

@@ -69,22 +69,25 @@ void labour_apply(rigid_system *s)
     rigid_system_force_at(s, t, at, ptu_v3_scale(ptu_v3_load(m->expulsion_axis), f));
 }
 
-/* The head's lowest point in the pelvis frame: the support point of its ellipsoid along -y. */
-static pt_vec3 leading_point(const pt_model *m, const pt_data *d)
+/* The farthest point of the head's ellipsoid (or sphere) along unit dir, pelvis frame. */
+static pt_vec3 head_support(const pt_model *m, const pt_data *d, pt_vec3 dir)
 {
     int h = m->head_body;
-    pt_quat q = ptu_q_load(&d->body_quat[4 * h]);
+    pt_quat q = ptu_q_mul(ptu_q_load(&d->body_quat[4 * h]), ptu_q_load(&m->body_shape_quat[4 * h]));
     pt_vec3 c = ptu_v3_load(&d->body_pos[3 * h]);
     const double *a = &m->body_size[3 * h];
     double ax = a[0], ay = a[1], az = a[2];
     if (m->body_shape[h] == PT_SHAPE_SPHERE) ay = az = ax;
-    pt_vec3 u = ptu_q_unrotate(q, ptu_v3(0, -1, 0));
+    pt_vec3 u = ptu_q_unrotate(q, dir);
     pt_vec3 au = ptu_v3(ax * u.x, ay * u.y, az * u.z);
     double n = ptu_v3_norm(au);
     if (!(n > 0)) return c;
     pt_vec3 p = ptu_v3(ax * au.x / n, ay * au.y / n, az * au.z / n);
     return ptu_v3_add(c, ptu_q_rotate(q, p));
 }
+
+/* The head's lowest point in the pelvis frame. */
+static pt_vec3 leading_point(const pt_model *m, const pt_data *d) { return head_support(m, d, ptu_v3(0, -1, 0)); }
 
 /* Occiput direction (-z of the head) in the transverse plane, deg in (-180, 180]. */
 static double raw_rotation(const pt_model *m, const pt_data *d)
@@ -161,8 +164,8 @@ void labour_update(const pt_model *m, pt_data *d)
     if (neck_flexion >= 10 * PT_DEG) happen(d, PT_EV_FLEXION);
     if (fabs(rot - tr[TR_ROT0]) >= 45 && !has(d, PT_EV_HEAD_BORN)) happen(d, PT_EV_INTERNAL_ROTATION);
     if (has(d, PT_EV_FLEXION) && neck_flexion <= -5 * PT_DEG && station >= 2) happen(d, PT_EV_EXTENSION);
-    double head_half = m->body_size[3 * m->head_body + 1];
-    if (hc[1] < m->outlet_y - head_half && !has(d, PT_EV_HEAD_BORN)) {
+    /* born: the whole head, its highest point included, is below the outlet */
+    if (head_support(m, d, ptu_v3(0, 1, 0)).y < m->outlet_y && !has(d, PT_EV_HEAD_BORN)) {
         happen(d, PT_EV_HEAD_BORN);
         tr[TR_ROT_BORN] = rot;
     }

@@ -34,6 +34,7 @@ static int alloc_arrays(pt_model *m, int nbody, int nbushing, int nload)
     m->body_angvel0 = zalloc((size_t)nbody * 3, sizeof(double), &fail);
     m->body_shape = zalloc((size_t)nbody, sizeof(int), &fail);
     m->body_size = zalloc((size_t)nbody * 3, sizeof(double), &fail);
+    m->body_shape_quat = zalloc((size_t)nbody * 4, sizeof(double), &fail);
     m->body_free_index = zalloc((size_t)nbody, sizeof(int), &fail);
     m->body_param_adr = zalloc((size_t)nbody, sizeof(int), &fail);
     m->bushing_name = zalloc((size_t)nbushing, sizeof *m->bushing_name, &fail);
@@ -68,6 +69,7 @@ static void copy_body(pt_model *m, int i, const spec_body *b)
     memcpy(&m->body_angvel0[3 * i], b->angvel, sizeof b->angvel);
     m->body_shape[i] = b->shape;
     memcpy(&m->body_size[3 * i], b->size, sizeof b->size);
+    memcpy(&m->body_shape_quat[4 * i], b->shape_quat, sizeof b->shape_quat);
 }
 
 /* Anchor given in the body frame, stored relative to the centre of mass. */
@@ -95,6 +97,7 @@ static void add_middle_body(pt_model *m, int i, const spec_neck *n, int trunk)
     snprintf(b.name, sizeof b.name, "neck");
     b.mass = n->middle_mass;
     b.shape = PT_SHAPE_CYLINDER;
+    b.shape_quat[3] = 1.0;
     b.size[0] = n->middle_radius;
     b.size[1] = 0.5 * n->length;
     double r = b.size[0], h = n->length;
@@ -215,7 +218,7 @@ void pt_model_free(pt_model *m)
     if (!m) return;
     void *arrays[] = {m->body_name, m->body_mass, m->body_inertia, m->body_lin_damp, m->body_rot_damp,
                       m->body_fixed, m->body_com, m->body_pos0, m->body_quat0, m->body_vel0,
-                      m->body_angvel0, m->body_shape, m->body_size, m->body_free_index,
+                      m->body_angvel0, m->body_shape, m->body_size, m->body_shape_quat, m->body_free_index,
                       m->body_param_adr, m->bushing_name, m->bushing_parent, m->bushing_child,
                       m->bushing_parent_pos, m->bushing_parent_quat, m->bushing_child_pos,
                       m->bushing_child_quat, m->bushing_rest_length, m->bushing_distance, m->bushing_release,

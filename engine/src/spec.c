@@ -1,5 +1,6 @@
 /* Scenario files: the top level, bodies and loads. The neck section is in spec_neck.c. */
 #include "spec_internal.h"
+#include "partus/anatomy.h"
 #include "partus/spec.h"
 
 #include <errno.h>
@@ -17,6 +18,7 @@ static const char *const body_keys[] = {"name", "mass_kg", "inertia_kg_m2", "lin
                                         "com_m", "velocity_m_per_s", "angular_velocity_deg_per_s",
                                         "fixed", "shape", NULL};
 static const char *const shape_keys[] = {"type", "size_m", NULL};
+static const char *const head_shape_keys[] = {"type", "bpd_m", "of_m", "sob_m", "mv_m", NULL};
 static const char *const orient_keys[] = {"quat_xyzw", "axis", "angle_deg", NULL};
 static const char *const load_keys[] = {"body", "frame", "force_n", "torque_nm", "start_s", "end_s", NULL};
 
@@ -91,24 +93,61 @@ static void read_orientation(json_t *o, const char *path, double q[4], spec_erro
     ptu_q_store(q, ptu_q_axis_angle(ptu_v3_normalize(a), angle * PT_DEG));
 }
 
+/* The parametric head (partus/anatomy.h) as a tilted ellipsoid; its diameters default to the
+ * term neonate's. */
+static void read_head_shape(json_t *s, const char *path, spec_body *b, spec_errors *e)
+{
+    spec_unknown_keys(s, path, head_shape_keys, e);
+    pt_head_params hp;
+    pt_head_params_default(&hp);
+    spec_number(s, "bpd_m", path, "m", 0.06, 0.12, hp.bpd_m, 0, &hp.bpd_m, e);
+    spec_number(s, "of_m", path, "m", 0.08, 0.15, hp.of_m, 0, &hp.of_m, e);
+    spec_number(s, "sob_m", path, "m", 0.07, 0.13, hp.sob_m, 0, &hp.sob_m, e);
+    spec_number(s, "mv_m", path, "m", 0.09, 0.17, hp.mv_m, 0, &hp.mv_m, e);
+    double centre[3];
+    char msg[256];
+    b->shape = PT_SHAPE_ELLIPSOID;
+    if (pt_head_ellipsoid(&hp, b->size, b->shape_quat, centre, msg, sizeof msg) != 0) spec_errorf(e, path, "%s", msg);
+}
+
 static void read_shape(json_t *s, const char *path, spec_body *b, spec_errors *e)
 {
     b->shape = PT_SHAPE_NONE;
+    b->shape_quat[3] = 1.0;
     if (!s) return;
     if (!spec_expect_object(s, path, e)) return;
-    spec_unknown_keys(s, path, shape_keys, e);
     char type[32];
     if (spec_string(s, "type", path, "", 1, type, sizeof type, e) <= 0) return;
+    if (strcmp(type, "head") == 0) {
+        read_head_shape(s, path, b, e);
+        return;
+    }
+    spec_unknown_keys(s, path, shape_keys, e);
     for (size_t i = 0; i < sizeof shape_names / sizeof shape_names[0]; i++)
         if (strcmp(type, shape_names[i].name) == 0) b->shape = shape_names[i].shape;
     char p[256];
     spec_path_key(p, sizeof p, path, "type");
     if (b->shape == PT_SHAPE_NONE)
-        spec_errorf(e, p, "'%s' is not a shape; use sphere, ellipsoid, box, capsule or cylinder", type);
+        spec_errorf(e, p, "'%s' is not a shape; use sphere, ellipsoid, box, capsule, cylinder or head", type);
     if (spec_vec3(s, "size_m", path, "m", 0, 2.0, NULL, 1, b->size, e) == 1 && !(b->size[0] > 0)) {
         char ps[256];
         spec_path_key(ps, sizeof ps, path, "size_m");
         spec_errorf(e, ps, "the first size (radius or half-extent x) must be more than 0 m");
+    }
+}
+
+/* Moments about the body axes of a shape turned by q in the body: the diagonal of R I R^T (the
+ * products of inertia of a turned shape are left out). */
+static void turned_inertia(const double q[4], const double principal[3], double out[3])
+{
+    pt_quat r = ptu_q_load(q);
+    pt_vec3 ax[3] = {ptu_q_rotate(r, ptu_v3(1, 0, 0)), ptu_q_rotate(r, ptu_v3(0, 1, 0)), ptu_q_rotate(r, ptu_v3(0, 0, 1))};
+    for (int i = 0; i < 3; i++) {
+        out[i] = 0;
+        for (int k = 0; k < 3; k++) {
+            double c = i == 0 ? ax[k].x : i == 1 ? ax[k].y : ax[k].z;
+            out[i] += principal[k] * c * c;
+        }
     }
 }
 
@@ -142,7 +181,9 @@ static void read_body(json_t *o, const char *path, spec_body *b, spec_errors *e)
             spec_path_key(p, sizeof p, path, "inertia_kg_m2");
             spec_errorf(e, p, "missing; give the principal moments in kg m^2 or a shape to compute them from");
         } else {
-            shape_inertia(b->shape, b->size, b->mass, b->inertia);
+            double principal[3];
+            shape_inertia(b->shape, b->size, b->mass, principal);
+            turned_inertia(b->shape_quat, principal, b->inertia);
         }
     }
 }

@@ -26,6 +26,7 @@ typedef struct {
     int fixed;
     int shape;
     double size[3];
+    double shape_quat[4];   /* the shape's axes in the body frame */
 } spec_body;
 
 typedef struct {

@@ -1,6 +1,7 @@
 /* Compiles the scenario's soft tissues: builds each TLED model, keeps its mesh and boundary,
  * resolves the bodies it touches and lays out its nodes in the concatenated tissue arrays. */
 #include "tissue_model.h"
+#include "tissue_attach.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -54,6 +55,7 @@ int tissue_compile(const pt_model *m, const spec_tissue *s, int ntissue, pt_tiss
         if (resolve_bodies(m, &s[i], t, err, errsz) < 0 || tissue_build(&s[i], &t->mesh, &t->tled, err, errsz) < 0)
             goto fail;
         tm->ntissue++;
+        if (tissue_attach_resolve(m, t, err, errsz) < 0) goto fail;
         /* In a step each substep is its own advance, so each pays for starting a thread team;
          * below this size that costs more than the second thread saves. */
         if (t->tled.parallel_min_elems < TISSUE_PARALLEL_MIN_ELEMS) t->tled.parallel_min_elems = TISSUE_PARALLEL_MIN_ELEMS;
@@ -85,6 +87,9 @@ void tissue_model_free(pt_tissue_model *tm)
         pt_tled_model_free(&tm->tissue[i].tled);
         pt_tetmesh_free(&tm->tissue[i].mesh);
         pt_surfmesh_free(&tm->tissue[i].surface);
+        free(tm->tissue[i].attach_node);
+        free(tm->tissue[i].attach_k);
+        free(tm->tissue[i].attach_local);
     }
     free(tm->tissue);
     free(tm);
@@ -103,8 +108,8 @@ size_t tissue_clock_len(const pt_model *m)
 
 size_t tissue_arena_bytes(const pt_model *m)
 {
-    /* world positions and their previous values for the projection, the nodes it moved, and the
-     * start-of-step poses */
+    /* world positions and their previous values for the projection, the nodes it moved, the
+     * displacements of the nodes held to moving bones, and the start-of-step poses */
     if (!m->tissues) return 0;
-    return (2 * 3 * sizeof(double) + sizeof(int)) * tissue_node_len(m) + 7 * sizeof(double) * (size_t)m->nbody + 320;
+    return (3 * 3 * sizeof(double) + sizeof(int)) * tissue_node_len(m) + 7 * sizeof(double) * (size_t)m->nbody + 320;
 }

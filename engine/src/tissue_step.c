@@ -1,5 +1,6 @@
 /* Soft tissues in the step: TLED substeps with projection contact against the moving bodies. */
 #include "tissue_step.h"
+#include "tissue_attach.h"
 #include "arena.h"
 #include "contact_tissue.h"
 #include "tissue_model.h"
@@ -50,25 +51,52 @@ static pt_tled_model runtime_tled(const pt_tissue *t, const double *param)
     return tl;
 }
 
+/* Body b's centre of mass and orientation a fraction frac through the step that started at
+ * pose0 (NULL: where it is now). */
+static void pose_at(const pt_model *m, const pt_data *d, int b, const double *pose0, double frac, pt_vec3 *com,
+                    pt_quat *q)
+{
+    pt_vec3 c1 = ptu_v3_load(&d->body_pos[3 * b]);
+    if (!pose0) {
+        *com = c1;
+        *q = ptu_q_load(&d->body_quat[4 * b]);
+        return;
+    }
+    const double *p0 = pose0 + 7 * b;
+    pt_vec3 c0 = ptu_v3_load(p0);
+    *com = ptu_v3_add(c0, ptu_v3_scale(ptu_v3_sub(c1, c0), frac));
+    *q = ptu_q_integrate(ptu_q_load(p0 + 3), ptu_v3_load(&d->body_angvel[3 * b]), frac * m->dt);
+}
+
 /* Body b as the tissue sees it a fraction frac through the step. */
 static pt_tissue_body body_at(const pt_model *m, const pt_data *d, const pt_tissue *t, int j, const double *pose0,
                               double frac)
 {
     int b = t->body[j];
-    const double *p0 = pose0 + 7 * b;
-    pt_vec3 c0 = ptu_v3_load(p0), c1 = ptu_v3_load(&d->body_pos[3 * b]);
-    pt_vec3 com = ptu_v3_add(c0, ptu_v3_scale(ptu_v3_sub(c1, c0), frac));
-    pt_vec3 w = ptu_v3_load(&d->body_angvel[3 * b]);
-    pt_quat q = ptu_q_integrate(ptu_q_load(p0 + 3), w, frac * m->dt);
+    pt_vec3 com;
+    pt_quat q;
+    pose_at(m, d, b, pose0, frac, &com, &q);
     pt_tissue_body tb;
     memset(&tb, 0, sizeof tb);
     tb.convex = &t->convex[j];
-    tb.quat = q;
+    tb.quat = ptu_q_mul(q, ptu_q_load(&m->body_shape_quat[4 * b]));
     tb.pos = ptu_v3_sub(com, ptu_q_rotate(q, ptu_v3_load(&m->body_com[3 * b])));
     tb.motion.pos = com;
     tb.motion.vel = ptu_v3_load(&d->body_vel[3 * b]);
-    tb.motion.angvel = w;
+    tb.motion.angvel = ptu_v3_load(&d->body_angvel[3 * b]);
     return tb;
+}
+
+/* The nodes held to moving bones, placed where their bones are a fraction frac through the step. */
+static void follow_bones(const pt_model *m, const pt_data *d, const pt_tissue *t, const double *pose0, double frac,
+                         double *dvalue)
+{
+    for (int k = 0; k < t->nattach_body; k++) {
+        pt_vec3 com;
+        pt_quat q;
+        pose_at(m, d, t->attach_body[k], pose0, frac, &com, &q);
+        tissue_attach_place(t, k, com, q, dvalue);
+    }
 }
 
 /* Whether an element around node n has inverted (J <= min_jacobian) at displacements u. */
@@ -165,7 +193,14 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
         double *x = t->nbody ? arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode) : NULL;
         double *xp = t->nbody ? arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode) : NULL;
         int *moved = t->nbody ? arena_take(d, sizeof(int) * (size_t)tl.nnode) : NULL;
+        double *dvalue = NULL;
+        if (t->nattach) {
+            dvalue = arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode);
+            memcpy(dvalue, t->tled.dvalue, 3 * sizeof(double) * (size_t)tl.nnode);
+            tl.dvalue = dvalue;
+        }
         for (int k = 1; k <= nsub && !bad; k++) {
+            if (dvalue) follow_bones(m, d, t, pose0, (double)k / nsub, dvalue);
             bad = pt_tled_advance(&tl, &st, &w, hs) != 0;
             if (!bad && t->nbody && with_contact)
                 bad = project(m, d, t, &tl, d->param[t->param_adr + PT_TP_FRICTION], pose0, (double)k / nsub, hs,

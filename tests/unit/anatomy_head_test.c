@@ -10,6 +10,7 @@
 #include "check.h"
 #include "partus/anatomy.h"
 #include "partus/error.h"
+#include "partus/partus.h"
 
 /* Length of the chord of the mesh through c along unit n, by two ray casts from c. */
 static double chord(const pt_trimesh *m, pt_vec3 c, pt_vec3 n)
@@ -261,6 +262,46 @@ static void presets_bad_fields(void)
     unlink(path);
 }
 
+
+/* The head as a scenario body shape: the placed ellipsoid of pt_head_ellipsoid has the same four
+ * diameters as the head mesh, measured as chords of the analytic ellipsoid, and a bad diameter
+ * is refused by its JSON path. */
+static double ellipsoid_chord(const double semi[3], pt_quat q, pt_vec3 n)
+{
+    pt_vec3 l = ptu_q_unrotate(q, n);
+    double s = l.x * l.x / (semi[0] * semi[0]) + l.y * l.y / (semi[1] * semi[1]) + l.z * l.z / (semi[2] * semi[2]);
+    return 2 / sqrt(s);
+}
+
+static void head_as_body_shape(void)
+{
+    const char *json = "{\"bodies\": [{\"name\": \"head\", \"mass_kg\": 1.5, \"shape\": {\"type\": \"head\", \"bpd_m\": 0.09}}]}";
+    char err[1024];
+    pt_spec *s = pt_spec_parse(json, strlen(json), err, sizeof err);
+    CHECK_MSG(s != NULL, "%s", err);
+    pt_model *m = s ? pt_compile(s, err, sizeof err) : NULL;
+    CHECK_MSG(m != NULL, "%s", err);
+    if (!m) return;
+    pt_quat q = ptu_q_load(&m->body_shape_quat[0]);
+    const double *semi = &m->body_size[0];
+    CHECK_EQ_INT(m->body_shape[0], PT_SHAPE_ELLIPSOID);
+    double e = PT_HEAD_SOB_ELEV_DEG * PT_DEG, f = PT_HEAD_MV_ELEV_DEG * PT_DEG;
+    CHECK_NEAR(ellipsoid_chord(semi, q, ptu_v3(1, 0, 0)), 0.09, 1e-12);
+    CHECK_NEAR(ellipsoid_chord(semi, q, ptu_v3(0, 0, 1)), 0.115, 1e-12);
+    CHECK_NEAR(ellipsoid_chord(semi, q, ptu_v3(0, sin(e), cos(e))), 0.095, 1e-12);
+    CHECK_NEAR(ellipsoid_chord(semi, q, ptu_v3(0, sin(f), cos(f))), 0.135, 1e-12);
+    /* moments about the head axes from the turned ellipsoid: I_yy + I_zz unchanged by the turn */
+    const double *I = &m->body_inertia[0];
+    double a = semi[0], b = semi[1], c = semi[2];
+    CHECK_NEAR(I[1] + I[2], 0.2 * 1.5 * ((a * a + c * c) + (a * a + b * b)), 1e-12);
+    pt_model_free(m);
+    pt_spec_free(s);
+    const char *bad = "{\"bodies\": [{\"name\": \"head\", \"mass_kg\": 1.5, \"shape\": {\"type\": \"head\", \"sob_m\": 0.2, \"size_m\": [1, 1, 1]}}]}";
+    CHECK(pt_spec_parse(bad, strlen(bad), err, sizeof err) == NULL);
+    CHECK_MSG(strstr(err, "bodies[0].shape.sob_m") != NULL, "%s", err);
+    CHECK_MSG(strstr(err, "bodies[0].shape.size_m: unknown field") != NULL, "%s", err);
+}
+
 CHECK_MAIN("anatomy_head", CASE(head_diameters), CASE(head_mass_properties), CASE(head_closed_convex), CASE(head_errors),
            CASE(trunk_shapes), CASE(trunk_mass_properties), CASE(trunk_errors), CASE(presets_file),
-           CASE(presets_bad_fields))
+           CASE(presets_bad_fields), CASE(head_as_body_shape))

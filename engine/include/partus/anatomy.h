@@ -57,6 +57,13 @@ int pt_head_params_load(const char *path, const char *name, pt_head_params *p, c
  * that no ellipsoid has); mesh and info are then untouched. */
 int pt_anatomy_head(const pt_head_params *p, pt_trimesh *mesh, pt_head_info *info, char *err, size_t errsz);
 
+/* The same head as a placed primitive, for contact: semi-axes along its principal axes (BPD,
+ * then the shortest and longest sagittal ones), the rotation (x, y, z, w) from that principal
+ * frame to the head frame (a turn about x), and the centre of the cranium relative to the foramen
+ * magnum (head frame). Errors as pt_anatomy_head. */
+int pt_head_ellipsoid(const pt_head_params *p, double semi[3], double quat[4], double centre[3], char *err,
+                      size_t errsz);
+
 /* ---- fetal trunk ---- */
 
 enum ptt_trunk_variant { PTT_TRUNK_WHOLE = 0, PTT_TRUNK_HALF = 1 };

@@ -92,6 +92,7 @@ typedef struct pt_model {
     double *body_angvel0;   /* nbody x 3, initial angular velocity, rad/s, world frame */
     int *body_shape;        /* nbody, enum ptt_shape */
     double *body_size;      /* nbody x 3, m, see enum ptt_shape */
+    double *body_shape_quat;/* nbody x 4, the shape's axes in the body frame (x, y, z, w) */
     int nfree;              /* bodies that move */
     int *body_free_index;   /* nbody, index among moving bodies or -1 */
 
