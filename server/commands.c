@@ -124,6 +124,7 @@ static ptp_err op_subscribe(pd_conn *c, ptp_request *r, char *err, size_t errsz)
             if (name && strcmp(name, "poses") == 0) fields |= PD_FIELD_POSES;
             else if (name && strcmp(name, "metrics") == 0) fields |= PD_FIELD_METRICS;
             else if (name && strcmp(name, "tissues") == 0) fields |= PD_FIELD_TISSUES;
+            else if (name && strcmp(name, "contacts") == 0) fields |= PD_FIELD_CONTACTS;
             else goto bad_fields;
         }
         if (!fields) goto bad_fields;
@@ -134,11 +135,12 @@ static ptp_err op_subscribe(pd_conn *c, ptp_request *r, char *err, size_t errsz)
     if (fields & PD_FIELD_POSES) json_array_append_new(fl, json_string("poses"));
     if (fields & PD_FIELD_METRICS) json_array_append_new(fl, json_string("metrics"));
     if (fields & PD_FIELD_TISSUES) json_array_append_new(fl, json_string("tissues"));
+    if (fields & PD_FIELD_CONTACTS) json_array_append_new(fl, json_string("contacts"));
     reply(c, r->id, PTP_OK, NULL, json_pack("{s:I,s:f,s:o}", "session", (json_int_t)s->id, "rate_hz", rate, "fields", fl));
     pd_conn_subscribe(c, s, fields, rate);
     return PTP_OK;
 bad_fields:
-    snprintf(err, errsz, "argument \"fields\" must be a non-empty array of \"poses\", \"metrics\", \"tissues\"");
+    snprintf(err, errsz, "argument \"fields\" must be a non-empty array of \"poses\", \"metrics\", \"tissues\", \"contacts\"");
     return PTP_ERR_BAD_ARGS;
 }
 

@@ -6,7 +6,7 @@
 #include "frame_out.h"
 #include "msg.h"
 
-enum { PD_FIELD_POSES = 1, PD_FIELD_METRICS = 2, PD_FIELD_TISSUES = 4, PD_FIELD_ALL = 7 };
+enum { PD_FIELD_POSES = 1, PD_FIELD_METRICS = 2, PD_FIELD_TISSUES = 4, PD_FIELD_CONTACTS = 8, PD_FIELD_ALL = 15 };
 #define PD_CLOSE_TOO_SLOW 4001
 
 struct pd_conn {

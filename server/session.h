@@ -5,6 +5,7 @@
 #ifndef PARTUSD_SESSION_H
 #define PARTUSD_SESSION_H
 
+#include "contact_frame.h"
 #include "frame_out.h"
 #include "msg.h"
 #include "tissue_frame.h"
@@ -18,7 +19,7 @@
 #define PD_NMETRIC 18
 #define PD_MAX_SNAPSHOTS 8
 #define PD_MAX_QUEUED_CMDS 64
-#define PD_NMASK 8             /* field sets: PD_FIELD_POSES | PD_FIELD_METRICS | PD_FIELD_TISSUES */
+#define PD_NMASK 16            /* field sets: PD_FIELD_POSES | PD_FIELD_METRICS | PD_FIELD_TISSUES | PD_FIELD_CONTACTS */
 
 enum pd_session_state { PD_LOADING, PD_READY, PD_FAILED, PD_REPLAY };
 
@@ -58,6 +59,7 @@ typedef struct pd_session {
     float *slot_pose;         /* nbody x 7 */
     float slot_metric[PD_NMETRIC];
     pd_tissue_frame slot_tissue; /* tissue displacements, sized when the model loads */
+    pd_contact_frame slot_contact;
     ptp_packed slot_packed;   /* replay: a frame already encoded (moved out by the net thread) */
     int slot_has_packed;
     char *scene;              /* scene description (JSON object text), replaced on model swap */
@@ -100,6 +102,7 @@ typedef struct pd_session {
     size_t net_mesh_len[PD_MAX_DOCS];
     int net_nmesh;
     pd_tissue_frame net_tissue;  /* copy of slot_tissue */
+    pd_contact_frame net_contact; /* copy of slot_contact */
     pd_tissue_stream tissue;     /* keyframes and deltas of the tissue blocks */
     int net_state;
     uint64_t load_conn;       /* the connection waiting for this session to load */

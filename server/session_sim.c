@@ -46,6 +46,8 @@ static void publish(pd_session *s, int fresh)
     }
     float metric[PD_NMETRIC];
     pd_metric_values(m, d, s->stretch, metric);
+    pd_contact_frame contact;
+    pd_contact_frame_fill(&contact, m, d);
     pthread_mutex_lock(&s->lock);
     for (int i = 0; i < m->nbody; i++) {
         float *p = s->slot_pose + 7 * i;
@@ -54,6 +56,7 @@ static void publish(pd_session *s, int fresh)
     }
     s->slot_nbody = m->nbody;
     memcpy(s->slot_metric, metric, sizeof metric);
+    s->slot_contact = contact;
     pd_tissue_frame_fill(&s->slot_tissue, m, d);
     s->slot_time = d->time;
     s->slot_seq++;

@@ -67,6 +67,7 @@ static pd_frame *frame_for(pd_session *s, int fields)
         base = s->tissue.base_seq;
     }
     if ((k & PD_FIELD_METRICS) && ptp_put_metrics(&payload, PD_NMETRIC, s->net_metric) != 0) goto fail;
+    if ((k & PD_FIELD_CONTACTS) && ptp_put_contacts(&payload, s->net_contact.n, s->net_contact.c) != 0) goto fail;
     ptp_frame_meta meta = {PTP_MSG_STATE, base == s->encoded_seq ? PTP_F_KEYFRAME : 0, s->id, s->net_time,
                            s->encoded_seq, base};
     ptp_packed pk;
@@ -197,6 +198,7 @@ static void service_session(pd_session *s)
                 s->net_nbody = s->slot_nbody;
             }
             memcpy(s->net_metric, s->slot_metric, sizeof s->net_metric);
+            s->net_contact = s->slot_contact;
             /* out of memory: the stream goes on with the tissue of the last frame copied */
             pd_tissue_frame_copy(&s->net_tissue, &s->slot_tissue);
         }

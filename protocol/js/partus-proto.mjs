@@ -1,6 +1,6 @@
 // partus.v1 decoder for the browser and node (plain ES module, no dependencies).
 // Binary frames: 48-byte little-endian header, zlib-compressed payload split in chunks of at
-// most 64 KiB, payload blocks (poses, tissue keyframe / delta, metrics). See protocol/SPEC.md.
+// most 64 KiB, payload blocks (poses, tissue keyframe / delta, metrics, contacts). See protocol/SPEC.md.
 
 export const VERSION = 1;
 export const HEADER_SIZE = 48;
@@ -8,7 +8,9 @@ export const MAX_MESSAGE = 65536;
 export const MSG_STATE = 1;
 export const F_KEYFRAME = 1;
 export const F_ZLIB = 2;
-export const BLOCK = { POSES: 1, TISSUE_KEY: 2, TISSUE_DELTA: 3, METRICS: 4 };
+export const BLOCK = { POSES: 1, TISSUE_KEY: 2, TISSUE_DELTA: 3, METRICS: 4, CONTACTS: 5 };
+export const CONTACT_TISSUE = 0x8000; // bodyB of a contact with a soft tissue: this bit | the tissue id
+const CONTACT_BYTES = 32;
 const MAX_FRAME = 64 * 1024 * 1024;
 
 export class ProtocolError extends Error {}
@@ -109,11 +111,13 @@ function i16Array(u8, offset, n) {
 }
 
 // Splits a payload into its blocks. poses: Float32Array of nbody x 7 (px py pz qx qy qz qw, m);
-// tissue: [{id, nnode, quantum (m), delta, values: Int16Array nnode x 3}]; metrics: Float32Array.
+// tissue: [{id, nnode, quantum (m), delta, values: Int16Array nnode x 3}]; metrics: Float32Array;
+// contacts: null when the frame has no contact block, else [{bodyA, bodyB, tissue (id or null),
+// point [3] (m), normal [3] (unit, from B towards A), force (N)}], strongest first.
 export function parsePayload(data) {
   const u8 = bytesOf(data);
   const dv = new DataView(u8.buffer, u8.byteOffset, u8.byteLength);
-  const out = { nbody: 0, poses: null, tissue: [], metrics: null };
+  const out = { nbody: 0, poses: null, tissue: [], metrics: null, contacts: null };
   let at = 0;
   while (at < u8.length) {
     if (u8.length - at < 8) throw new ProtocolError('truncated block header');
@@ -139,6 +143,17 @@ export function parsePayload(data) {
       const n = body >= 4 ? dv.getUint32(p, true) : -1;
       if (out.metrics || body < 4 || body - 4 !== 4 * n) throw new ProtocolError('malformed metric block');
       out.metrics = f32Array(u8, p + 4, n);
+    } else if (type === BLOCK.CONTACTS) {
+      const n = body >= 4 ? dv.getUint32(p, true) : -1;
+      if (out.contacts || body < 4 || body - 4 !== CONTACT_BYTES * n) throw new ProtocolError('malformed contact block');
+      out.contacts = [];
+      for (let i = 0, q = p + 4; i < n; i++, q += CONTACT_BYTES) {
+        const f = (k) => dv.getFloat32(q + 4 * k, true);
+        const bodyB = dv.getUint16(q + 2, true);
+        out.contacts.push({ bodyA: dv.getUint16(q, true), bodyB,
+                            tissue: bodyB & CONTACT_TISSUE ? bodyB & ~CONTACT_TISSUE : null,
+                            point: [f(1), f(2), f(3)], normal: [f(4), f(5), f(6)], force: f(7) });
+      }
     }
     at += 8 + padded;
   }

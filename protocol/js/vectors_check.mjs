@@ -62,6 +62,17 @@ async function decodeVector(name) {
   });
   assert((f.metrics ? f.metrics.length : 0) === exp.metrics.length, 'metric count');
   exp.metrics.forEach((v, i) => assert(f.metrics[i] === Math.fround(v), `metric ${i}`));
+  const contacts = exp.contacts || [];
+  assert((f.contacts ? f.contacts.length : 0) === contacts.length, 'contact count');
+  assert(contacts.length === 0 || f.contacts !== null, 'contact block');
+  contacts.forEach((c, i) => {
+    const d = f.contacts[i];
+    assert(d.bodyA === c.body_a && d.bodyB === c.body_b, `contact ${i} bodies`);
+    assert(d.tissue === (c.body_b & 0x8000 ? c.body_b & 0x7fff : null), `contact ${i} tissue`);
+    c.point.forEach((v, k) => assert(d.point[k] === Math.fround(v), `contact ${i} point ${k}`));
+    c.normal.forEach((v, k) => assert(d.normal[k] === Math.fround(v), `contact ${i} normal ${k}`));
+    assert(d.force === Math.fround(c.force), `contact ${i} force`);
+  });
 }
 
 async function deltaAfterKeyframe() {
@@ -100,10 +111,12 @@ async function malformed() {
   await expectError(() => a2.push(chunks[1]), 'chunk without its first');
   await expectError(() => parsePayload(new Uint8Array([1, 0, 0, 0, 200, 0, 0, 0])), 'overrunning block');
   await expectError(() => parsePayload(new Uint8Array([1, 0, 0])), 'truncated block');
+  // a contact block whose count says 2 but holds 1
+  await expectError(() => parsePayload(new Uint8Array([5, 0, 0, 0, 36, 0, 0, 0, 2, 0, 0, 0, ...new Array(32).fill(0)])), 'short contact block');
 }
 
 const cases = [
-  ...['poses', 'stored', 'tissue_key', 'tissue_delta', 'chunked'].map((n) => [`golden_${n}`, () => decodeVector(n)]),
+  ...['poses', 'stored', 'tissue_key', 'tissue_delta', 'chunked', 'contacts'].map((n) => [`golden_${n}`, () => decodeVector(n)]),
   ['delta_after_keyframe', deltaAfterKeyframe],
   ['malformed_rejected', malformed],
 ];

@@ -52,6 +52,33 @@ int ptp_put_metrics(ptp_buf *b, uint32_t n, const float *values)
     return 0;
 }
 
+int ptp_put_contacts(ptp_buf *b, uint32_t n, const ptp_contact *c)
+{
+    if (n > PTP_MAX_CONTACTS) return PTP_ERANGE;
+    uint8_t *p = block_begin(b, PTP_BLOCK_CONTACTS, 4 + (size_t)n * PTP_CONTACT_BYTES);
+    if (!p) return PTP_ENOMEM;
+    le_put32(p, n);
+    for (uint32_t i = 0; i < n; i++) {
+        uint8_t *q = p + 4 + (size_t)i * PTP_CONTACT_BYTES;
+        le_put16(q, c[i].body_a);
+        le_put16(q + 2, c[i].body_b);
+        for (int k = 0; k < 3; k++) le_putf32(q + 4 + 4 * k, c[i].point[k]);
+        for (int k = 0; k < 3; k++) le_putf32(q + 16 + 4 * k, c[i].normal[k]);
+        le_putf32(q + 28, c[i].force);
+    }
+    return 0;
+}
+
+void ptp_contact_at(const uint8_t *p, size_t i, ptp_contact *out)
+{
+    const uint8_t *q = p + i * PTP_CONTACT_BYTES;
+    out->body_a = le_get16(q);
+    out->body_b = le_get16(q + 2);
+    for (int k = 0; k < 3; k++) out->point[k] = le_getf32(q + 4 + 4 * k);
+    for (int k = 0; k < 3; k++) out->normal[k] = le_getf32(q + 16 + 4 * k);
+    out->force = le_getf32(q + 28);
+}
+
 float ptp_f32_at(const uint8_t *p, size_t i) { return le_getf32(p + 4 * i); }
 int16_t ptp_i16_at(const uint8_t *p, size_t i) { return (int16_t)le_get16(p + 2 * i); }
 
@@ -90,6 +117,13 @@ int ptp_parse_payload(const uint8_t *raw, size_t len, ptp_frame_view *v)
             if (v->metrics || body < 4 || (body - 4) % 4 || (body - 4) / 4 != le_get32(p)) return PTP_EBLOCK;
             v->nmetric = le_get32(p);
             v->metrics = p + 4;
+            break;
+        case PTP_BLOCK_CONTACTS:
+            if (v->contacts || body < 4 || (body - 4) % PTP_CONTACT_BYTES ||
+                (body - 4) / PTP_CONTACT_BYTES != le_get32(p))
+                return PTP_EBLOCK;
+            v->ncontact = le_get32(p);
+            v->contacts = p + 4;
             break;
         default:
             break; /* a newer block this decoder does not know */

@@ -16,6 +16,7 @@ typedef struct {
     uint32_t nnode;          /* 0 = no tissue block */
     int tissue_delta;
     uint32_t nmetric;
+    uint32_t ncontact;       /* 0 = no contact block */
 } vector;
 
 static uint32_t lcg = 12345;
@@ -38,6 +39,19 @@ static void fill_tissue(int16_t *v, uint32_t nnode, int variant)
         else v[i] = (int16_t)(variant ? ((int)i * 7 - 20) : ((int)i * 100 - 700));
     }
     if (nnode <= 64 && !variant) { v[0] = 32767; v[1] = -32767; }
+}
+
+/* Rigid contacts of body 1 on bodies 0 and 2, then one of tissue 3 on body 1 (strongest first). */
+static void fill_contacts(ptp_contact *c, uint32_t n)
+{
+    for (uint32_t i = 0; i < n; i++) {
+        double a = 0.7 * i;
+        int tissue = i + 1 == n;
+        c[i] = (ptp_contact){.body_a = 1, .body_b = (uint16_t)(tissue ? PTP_CONTACT_TISSUE | 3 : 2 * (i % 2)),
+                             .point = {(float)(0.01 * i), (float)(-0.0625 + 0.001 * i), (float)(0.03 - 0.02 * i)},
+                             .normal = {(float)(0.6 * sin(a)), 0.8f, (float)(0.6 * cos(a))},
+                             .force = (float)(40.0 / (i + 1))};
+    }
 }
 
 static void json_tissue(FILE *f, const int16_t *v, uint32_t nnode)
@@ -73,6 +87,9 @@ static int write_vector(const char *dir, const vector *vec, const int16_t *key, 
             return 1;
     }
     if (vec->nmetric && ptp_put_metrics(&payload, vec->nmetric, metric) != 0) return 1;
+    ptp_contact contact[8];
+    fill_contacts(contact, vec->ncontact);
+    if (vec->ncontact && ptp_put_contacts(&payload, vec->ncontact, contact) != 0) return 1;
     ptp_packed pk;
     if (ptp_pack(&vec->meta, payload.data, payload.len, vec->level, 0, &pk) != 0) return 1;
 
@@ -117,6 +134,13 @@ static int write_vector(const char *dir, const vector *vec, const int16_t *key, 
     }
     fprintf(f, "],\n \"metrics\": [");
     for (uint32_t i = 0; i < vec->nmetric; i++) fprintf(f, "%s%.9g", i ? ", " : "", metric[i]);
+    fprintf(f, "],\n \"contacts\": [");
+    for (uint32_t i = 0; i < vec->ncontact; i++) {
+        const ptp_contact *c = &contact[i];
+        fprintf(f, "%s{\"body_a\": %u, \"body_b\": %u, \"point\": [%.9g, %.9g, %.9g], \"normal\": [%.9g, %.9g, %.9g], "
+                   "\"force\": %.9g}", i ? ", " : "", c->body_a, c->body_b, c->point[0], c->point[1], c->point[2],
+                c->normal[0], c->normal[1], c->normal[2], c->force);
+    }
     fprintf(f, "]\n}\n");
     fclose(f);
     free(delta);
@@ -129,11 +153,12 @@ int main(int argc, char **argv)
 {
     if (argc != 2) { fprintf(stderr, "usage: make_vectors DIR\n"); return 2; }
     const vector vecs[] = {
-        {"poses", {PTP_MSG_STATE, PTP_F_KEYFRAME, 1, 0.5, 1, 1}, 6, 3, 0, 0, 3},
-        {"stored", {PTP_MSG_STATE, PTP_F_KEYFRAME, 1, 0.125, 3, 3}, -1, 2, 0, 0, 0},
-        {"tissue_key", {PTP_MSG_STATE, PTP_F_KEYFRAME, 2, 1.25, 10, 10}, 6, 2, 5, 0, 2},
-        {"tissue_delta", {PTP_MSG_STATE, 0, 2, 1.2833333333333332, 11, 10}, 6, 2, 5, 1, 2},
-        {"chunked", {PTP_MSG_STATE, PTP_F_KEYFRAME, 3, 42.0, 100, 100}, 6, 8, 30000, 0, 0},
+        {"poses", {PTP_MSG_STATE, PTP_F_KEYFRAME, 1, 0.5, 1, 1}, 6, 3, 0, 0, 3, 0},
+        {"stored", {PTP_MSG_STATE, PTP_F_KEYFRAME, 1, 0.125, 3, 3}, -1, 2, 0, 0, 0, 0},
+        {"tissue_key", {PTP_MSG_STATE, PTP_F_KEYFRAME, 2, 1.25, 10, 10}, 6, 2, 5, 0, 2, 0},
+        {"tissue_delta", {PTP_MSG_STATE, 0, 2, 1.2833333333333332, 11, 10}, 6, 2, 5, 1, 2, 0},
+        {"chunked", {PTP_MSG_STATE, PTP_F_KEYFRAME, 3, 42.0, 100, 100}, 6, 8, 30000, 0, 0, 0},
+        {"contacts", {PTP_MSG_STATE, PTP_F_KEYFRAME, 4, 2.5, 7, 7}, 6, 3, 0, 0, 2, 4},
     };
     int16_t key[15], cur[15];
     fill_tissue(key, 5, 0);
@@ -152,6 +177,7 @@ int main(int argc, char **argv)
     rc |= write_vector(argv[1], &vecs[2], NULL, key);
     rc |= write_vector(argv[1], &vecs[3], key, cur);
     rc |= write_vector(argv[1], &vecs[4], NULL, big);
+    rc |= write_vector(argv[1], &vecs[5], NULL, NULL);
     free(big);
     return rc;
 }

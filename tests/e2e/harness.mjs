@@ -16,12 +16,13 @@ const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable
   '--no-first-run', '--use-gl=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'];
 
 export class Daemon {
-  constructor(scenario = 'neck-bench.json') {
+  // scenario: a file of assets/scenarios, or of scenarioDir when given.
+  constructor(scenario = 'neck-bench.json', scenarioDir = join(ROOT, 'assets', 'scenarios')) {
     this.dir = mkdtempSync(join(tmpdir(), 'partus-e2e-'));
     this.config = join(this.dir, 'partusd.json');
     writeFileSync(this.config, JSON.stringify({
       port: 0, bind: '127.0.0.1', web_root: join(ROOT, 'web', 'dist'),
-      scenario_dir: join(ROOT, 'assets', 'scenarios'), state_dir: '', record_dir: join(this.dir, 'rec'),
+      scenario_dir: scenarioDir, state_dir: '', record_dir: join(this.dir, 'rec'),
       checkpoint_s: 0, anonymous_role: 'viewer', frame_rate_hz: 30,
       tokens: [{ token: TOKENS.instructor, role: 'instructor' }, { token: TOKENS.viewer, role: 'viewer' }],
     }));

@@ -207,7 +207,7 @@ HEADER = struct.Struct("<BBHIdQQIIII")
 
 
 class Assembler:
-    """Reassembles chunked frames and decodes payload blocks (poses, tissue, metrics)."""
+    """Reassembles chunked frames and decodes payload blocks (poses, tissue, metrics, contacts)."""
 
     def __init__(self):
         self.head = None
@@ -236,7 +236,7 @@ class Assembler:
 
 
 def decode_payload(raw):
-    out = {"poses": None, "metrics": None, "tissue": []}
+    out = {"poses": None, "metrics": None, "tissue": [], "contacts": None}
     at = 0
     while at < len(raw):
         btype, _, blen = struct.unpack_from("<HHI", raw, at)
@@ -248,6 +248,13 @@ def decode_payload(raw):
         elif btype == 4:
             n = struct.unpack_from("<I", body)[0]
             out["metrics"] = struct.unpack_from(f"<{n}f", body, 4)
+        elif btype == 5:
+            n = struct.unpack_from("<I", body)[0]
+            out["contacts"] = []
+            for i in range(n):
+                a, b, *v = struct.unpack_from("<HH7f", body, 4 + 32 * i)
+                out["contacts"].append(dict(body_a=a, body_b=b, tissue=b & 0x7FFF if b & 0x8000 else None,
+                                            point=tuple(v[0:3]), normal=tuple(v[3:6]), force=v[6]))
         elif btype in (2, 3):
             tid, nnode, q = struct.unpack_from("<IIf", body)
             out["tissue"].append(dict(id=tid, delta=btype == 3, quantum=q,

@@ -288,7 +288,7 @@ async def fields_choose_the_tissues():
         assert r["fields"] == ["poses", "metrics"], r
         everything = await Client.connect(d.url(role="viewer"))
         r = await everything.ok("subscribe")
-        assert r["fields"] == ["poses", "metrics", "tissues"], r
+        assert r["fields"] == ["poses", "metrics", "tissues", "contacts"], r
         await asyncio.gather(only.wait_frames(20), plain.wait_frames(20), everything.wait_frames(20))
         assert all(f["poses"] is None and f["metrics"] is None and len(f["tissue"]) == 1 for f in only.frames)
         assert all(f["tissue"] == [] and f["flags"] & 1 and f["base_seq"] == f["seq"] and f["poses"] for f in plain.frames)

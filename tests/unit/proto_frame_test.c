@@ -115,6 +115,20 @@ static void check_vector(const char *name)
     CHECK_EQ_INT(v.nmetric, json_array_size(metrics));
     for (size_t i = 0; i < v.nmetric; i++)
         CHECK(ptp_f32_at(v.metrics, i) == (float)json_number_value(json_array_get(metrics, i)));
+    json_t *contacts = json_object_get(exp, "contacts");
+    CHECK_EQ_INT(v.ncontact, json_array_size(contacts));
+    ptp_contact *cs = calloc(v.ncontact + 1, sizeof *cs);
+    for (size_t i = 0; i < v.ncontact && i < json_array_size(contacts); i++) {
+        json_t *c = json_array_get(contacts, i);
+        ptp_contact_at(v.contacts, i, &cs[i]);
+        CHECK_EQ_INT(cs[i].body_a, json_integer_value(json_object_get(c, "body_a")));
+        CHECK_EQ_INT(cs[i].body_b, json_integer_value(json_object_get(c, "body_b")));
+        for (size_t k = 0; k < 3; k++) {
+            CHECK(cs[i].point[k] == (float)json_number_value(json_array_get(json_object_get(c, "point"), k)));
+            CHECK(cs[i].normal[k] == (float)json_number_value(json_array_get(json_object_get(c, "normal"), k)));
+        }
+        CHECK(cs[i].force == (float)json_number_value(json_object_get(c, "force")));
+    }
 
     /* re-encode from the decoded content: the encoder is deterministic */
     ptp_buf payload = {0};
@@ -132,6 +146,8 @@ static void check_vector(const char *name)
         for (size_t i = 0; i < v.nmetric && i < 64; i++) mv[i] = ptp_f32_at(v.metrics, i);
         ptp_put_metrics(&payload, v.nmetric, mv);
     }
+    if (v.contacts) ptp_put_contacts(&payload, v.ncontact, cs);
+    free(cs);
     CHECK_EQ_INT(payload.len, a.raw.len);
     CHECK(payload.len == a.raw.len && memcmp(payload.data, a.raw.data, a.raw.len) == 0);
     ptp_frame_meta meta = {a.head.type, a.head.flags, a.head.session, a.head.sim_time, a.head.seq, a.head.base_seq};
@@ -157,6 +173,7 @@ static void golden_stored(void) { check_vector("stored"); }
 static void golden_tissue_key(void) { check_vector("tissue_key"); }
 static void golden_tissue_delta(void) { check_vector("tissue_delta"); }
 static void golden_chunked(void) { check_vector("chunked"); }
+static void golden_contacts(void) { check_vector("contacts"); }
 
 /* The delta vector applied to the keyframe vector gives the absolute values its .json lists. */
 static void delta_applies_to_keyframe(void)
@@ -327,7 +344,7 @@ static void messages_never_exceed_64k(void)
 }
 
 CHECK_MAIN("proto_frame", CASE(golden_poses), CASE(golden_stored), CASE(golden_tissue_key),
-           CASE(golden_tissue_delta), CASE(golden_chunked), CASE(delta_applies_to_keyframe),
+           CASE(golden_tissue_delta), CASE(golden_chunked), CASE(golden_contacts), CASE(delta_applies_to_keyframe),
            CASE(quantize_rounds_and_clamps), CASE(delta_out_of_range_is_refused),
            CASE(malformed_headers_are_rejected), CASE(corrupt_payload_then_recovery),
            CASE(chunks_out_of_order_are_rejected), CASE(malformed_blocks_are_rejected),

@@ -342,8 +342,9 @@ window.partus = {
   dropConnection: () => conn.drop(),
 };
 
-// The soft tissues as drawn (tissues.js), for scripts and tests.
+// The soft tissues and contact highlights as drawn (tissues.js, contacts.js), for scripts and tests.
 Object.defineProperty(window.partus, 'tissues', { get: () => view.tissueStatus() });
+Object.defineProperty(window.partus, 'contacts', { get: () => view.contactStatus() });
 
 conn.start();
 requestAnimationFrame(tick);

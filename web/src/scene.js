@@ -4,6 +4,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { makeBody } from './bodies.js';
 import { Tissue } from './tissues.js';
+import { Contacts, FULL_N } from './contacts.js';
 import { drawLegend } from './colormap.js';
 
 const PRESETS = {
@@ -11,7 +12,6 @@ const PRESETS = {
   side: { dir: [1, 0, 0], up: [0, 1, 0] },
   top: { dir: [0, 1, 0], up: [0, 0, 1] },
 };
-const CONTACT_GLOW_N = 50; // contact force at which a body glows fully red
 const GLIDE_MS = 300; // a camera that follows the instructor's glides to each new view in this time
 
 export class SceneView {
@@ -44,7 +44,9 @@ export class SceneView {
     this.scene.add(this.root);
     this.bodies = [];
     this.tissues = new Map();
-    this.show = { bones: true, tissues: true, fetus: true };
+    this.contacts = new Contacts();
+    this.scene.add(this.contacts.group);
+    this.show = { bones: true, tissues: true, fetus: true, contacts: true };
     this.follow = null;
     this.guide = null; // the instructor's view the camera follows, or null
     this.glide = null;
@@ -76,11 +78,9 @@ export class SceneView {
     this.root.clear();
     this.bodies = [];
     this.tissues.clear();
-    this.metricIndex = {};
-    const metrics = desc.metrics || [];
+    this.contacts.clear();
     for (const b of desc.bodies || []) {
       const obj = makeBody(b, this.onError);
-      obj.userData.contact = Math.max(metrics.indexOf(`contact_${b.name}_n`), metrics.indexOf(`${b.name}_contact_n`));
       this.root.add(obj);
       this.bodies.push(obj);
     }
@@ -100,6 +100,7 @@ export class SceneView {
   applyVisibility() {
     for (const b of this.bodies) b.visible = b.userData.bone ? this.show.bones : this.show.fetus;
     for (const t of this.tissues.values()) t.group.visible = this.show.tissues;
+    this.contacts.group.visible = this.show.contacts;
     this.legend.hidden = this.tissues.size === 0 || !this.show.tissues;
     this.drawTissues();
     this.dirty = true;
@@ -131,6 +132,8 @@ export class SceneView {
 
   setShown(what, on) { this.show[what] = on; this.applyVisibility(); }
 
+  contactStatus() { return this.contacts.status(); }
+
   bodyByName(name) { return this.bodies.find((b) => b.name === name) || null; }
 
   // frame: a decoded partus.v1 frame (poses, displacements, metrics).
@@ -140,10 +143,13 @@ export class SceneView {
       const o = this.bodies[i];
       o.position.set(p[7 * i], p[7 * i + 1], p[7 * i + 2]);
       o.quaternion.set(p[7 * i + 3], p[7 * i + 4], p[7 * i + 5], p[7 * i + 6]);
-      const k = o.userData.contact;
-      if (k >= 0 && frame.metrics) {
-        const glow = Math.min(1, Math.abs(frame.metrics[k]) / CONTACT_GLOW_N);
-        o.userData.material.emissive.setRGB(0.8 * glow, 0.05 * glow, 0.05 * glow);
+    }
+    if (frame.contacts) {
+      this.contacts.set(frame.contacts);
+      // a touched fetal body glows with the force on it, while contacts are shown
+      for (let i = 0; i < this.bodies.length; i++) {
+        const glow = this.show.contacts && !this.bodies[i].userData.bone ? Math.min(1, this.contacts.forceOn(i) / FULL_N) : 0;
+        this.bodies[i].userData.material.emissive.setRGB(0.6 * glow, 0.04 * glow, 0.04 * glow);
       }
     }
     for (const [id, disp] of frame.displacements || []) {

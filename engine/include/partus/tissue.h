@@ -41,6 +41,19 @@ typedef struct {
 } pt_tissue_status;
 int pt_tissue_status_get(const pt_model *m, const pt_data *d, int i, pt_tissue_status *out);
 
+/* What tissue i did to the j-th fetal body it touches (0 <= j < pt_tissue_body_count) in the
+ * last step: the force on that body (N, world), the nodal mass in contact with it at the end of
+ * the step (kg; 0 when none was) and the centroid of those nodes (m, world; meaningful only when
+ * mass > 0). */
+typedef struct {
+    int body;
+    double force[3];
+    double mass;
+    double centroid[3];
+} pt_tissue_body_contact;
+int pt_tissue_body_count(const pt_model *m, int i); /* 0 when i is out of range */
+int pt_tissue_body_contact_get(const pt_model *m, const pt_data *d, int i, int j, pt_tissue_body_contact *out);
+
 /* Largest principal stretch (sqrt of the largest eigenvalue of C = F^T F) over tissue i's
  * elements, and the element that has it; 1 at rest. Computed on demand, O(elements). */
 double pt_tissue_max_stretch(const pt_model *m, const pt_data *d, int i, int *elem);

@@ -1,4 +1,4 @@
-/* partus.v1 binary frames: fixed little-endian header, pose / tissue / metric blocks,
+/* partus.v1 binary frames: fixed little-endian header, pose / tissue / metric / contact blocks,
  * one zlib pass per frame, chunks of at most PTP_MAX_MESSAGE bytes. Pure functions, no I/O.
  * protocol/SPEC.md is the normative description; protocol/vectors/ holds golden frames. */
 #ifndef PARTUS_PROTO_FRAME_H
@@ -18,7 +18,7 @@
 enum ptp_msg_type { PTP_MSG_STATE = 1 };
 enum ptp_flag { PTP_F_KEYFRAME = 1, PTP_F_ZLIB = 2 };
 enum ptp_block_type { PTP_BLOCK_POSES = 1, PTP_BLOCK_TISSUE_KEY = 2, PTP_BLOCK_TISSUE_DELTA = 3,
-                      PTP_BLOCK_METRICS = 4 };
+                      PTP_BLOCK_METRICS = 4, PTP_BLOCK_CONTACTS = 5 };
 
 /* Decoder errors (negative). */
 enum ptp_decode_err { PTP_EHEADER = -1, PTP_EVERSION = -2, PTP_ECHUNK = -3, PTP_EINFLATE = -4,
@@ -52,6 +52,20 @@ int ptp_put_poses(ptp_buf *payload, uint32_t nbody, const float *pose); /* nbody
 int ptp_put_tissue(ptp_buf *payload, int is_delta, uint32_t tissue, uint32_t nnode, float quantum,
                    const int16_t *values); /* nnode x 3 */
 int ptp_put_metrics(ptp_buf *payload, uint32_t n, const float *values);
+
+/* One contact of a CONTACTS block: body_a (a pose-block index) is touched by body_b, or, when
+ * body_b has PTP_CONTACT_TISSUE set, by the soft tissue whose id is in its low bits. */
+#define PTP_MAX_CONTACTS 64          /* contacts per block, strongest first */
+#define PTP_CONTACT_TISSUE 0x8000u
+#define PTP_CONTACT_BYTES 32         /* per contact in the block */
+typedef struct {
+    uint16_t body_a, body_b;
+    float point[3];                  /* m, pelvis frame */
+    float normal[3];                 /* unit, from b towards a */
+    float force;                     /* N, normal force on a */
+} ptp_contact;
+/* n <= PTP_MAX_CONTACTS, else PTP_ERANGE; 0 or PTP_ENOMEM. */
+int ptp_put_contacts(ptp_buf *payload, uint32_t n, const ptp_contact *contacts);
 
 /* Displacements (m, nnode x 3) to int16 units of quantum, rounding; returns how many values
  * were clamped to the int16 range. */
@@ -132,6 +146,8 @@ typedef struct {
     ptp_tissue_view tissue[PTP_MAX_TISSUES];
     uint32_t nmetric;
     const uint8_t *metrics; /* nmetric f32 LE, NULL when absent */
+    uint32_t ncontact;
+    const uint8_t *contacts; /* ncontact x PTP_CONTACT_BYTES, NULL when absent; read with ptp_contact_at */
 } ptp_frame_view;
 
 /* Walks the blocks of a raw payload; unknown block types are skipped (forward compatibility).
@@ -139,5 +155,6 @@ typedef struct {
 int ptp_parse_payload(const uint8_t *raw, size_t len, ptp_frame_view *out);
 float ptp_f32_at(const uint8_t *p, size_t i);
 int16_t ptp_i16_at(const uint8_t *p, size_t i);
+void ptp_contact_at(const uint8_t *contacts, size_t i, ptp_contact *out);
 
 #endif
