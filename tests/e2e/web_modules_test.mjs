@@ -38,6 +38,14 @@ test('quantities_found_by_metric_name', () => {
   eq([p.rotation.name, p.rotation.scale, p.descent.index, p.descent.scale, p.force.index], ['rotation_deg', 1, 4, 1000, 6], 'labour metrics');
 });
 
+test('tissue_quantities_only_with_tissue', () => {
+  const names = ['sim_time_s', 'tissue_force_n', 'tissue_max_stretch'];
+  const without = resolveQuantities(names, false, false);
+  eq([without.tissueForce.index, without.stretch.index], [-1, -1], 'a scene without tissue');
+  const q = resolveQuantities(names, false, true);
+  eq([q.tissueForce.index, q.tissueForce.unit, q.stretch.index, q.stretch.scale], [1, 'N', 2, 1], 'a scene with tissue');
+});
+
 test('series_resets_when_time_goes_back_and_exports_csv', () => {
   const s = new Series();
   s.reset(['a_m', 'b_rad']);

@@ -27,7 +27,7 @@ const wsUrl = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.hos
 const state = {
   role: null, session: params.get('session') ? Number(params.get('session')) : null,
   scene: null, running: false, frames: 0, lastSeq: 0, simTime: 0,
-  frameTimes: [], frameHz: 0, fps: 0, errors: [], startRotation: null, lowDetail: false, rateHz: 0, labour: false,
+  frameTimes: [], frameHz: 0, fps: 0, errors: [], startRotation: null, lowDetail: false, rateHz: 0, labour: false, tissues: false,
   replay: false, sharesView: false,
 };
 // Students' "follow instructor camera": on by default for a role that cannot set the view itself.
@@ -199,7 +199,8 @@ function setScene(desc) {
   metricNames = desc.metrics || [];
   state.labour = false;
   labourSigns = LABOUR_SIGNS.map((n) => metricNames.indexOf(n)).filter((i) => i >= 0);
-  quantities = resolveQuantities(metricNames, false);
+  state.tissues = (desc.tissues || []).length > 0;
+  quantities = resolveQuantities(metricNames, false, state.tissues);
   series.reset(metricNames);
   timeline.reset();
   state.startRotation = null;
@@ -230,7 +231,7 @@ function onFrame(frame) {
     // The labour metrics are all 0 without a labour section: plot them once they say something.
     if (!state.labour && labourSigns.some((i) => frame.metrics[i] !== 0)) {
       state.labour = true;
-      quantities = resolveQuantities(metricNames, true);
+      quantities = resolveQuantities(metricNames, true, state.tissues);
       plots.setQuantities(quantities);
     }
   }
@@ -331,6 +332,7 @@ window.partus = {
              frames: state.frames, seq: state.lastSeq, simTime: state.simTime, running: state.running,
              fps: state.fps, frameHz: state.frameHz, frameBytes: conn.lastFrameBytes, samples: series.length,
              plotPoints: Object.fromEntries([...plots.plots.keys()].map((k) => [k, plots.points(k)])),
+             plotLast: Object.fromEntries([...plots.plots.keys()].map((k) => [k, plots.last(k)])),
              bodies: view.bodies.map((b) => b.name), metrics: metricNames, errors: state.errors.slice(),
              movements: timeline.lit(), renders: view.renders, pixelRatio: view.pixelRatio,
              camera: view.cameraView(), followInstructor: follow.on, viewsReceived: follow.received,

@@ -1,10 +1,12 @@
 // Live plots in the layout of the thesis's figures: descent, rotation, flexion/extension and
-// lateral bending over time, the expulsion force beneath. A quantity the scenario does not
-// provide shows as an empty plot saying so.
+// lateral bending over time, the expulsion force beneath, beside it the soft tissues' force on the
+// fetus and the pelvic floor's largest stretch. A quantity the scenario does not provide shows as
+// an empty plot saying so.
 import uPlot from 'uplot';
 import { PLOT_KEYS } from './quantities.js';
 
-const COLOURS = { descent: '#4fc3f7', rotation: '#ffb74d', flexion: '#81c784', lateral: '#e57373', force: '#ba68c8' };
+const COLOURS = { descent: '#4fc3f7', rotation: '#ffb74d', flexion: '#81c784', lateral: '#e57373', force: '#ba68c8',
+                  tissueForce: '#f06292', stretch: '#4db6ac' };
 
 export class Plots {
   constructor(container) {
@@ -59,5 +61,12 @@ export class Plots {
   points(key) {
     const p = this.plots.get(key);
     return p ? p.plot.data[0].length : 0;
+  }
+
+  // The newest value plotted (in the plot's unit), or null.
+  last(key) {
+    const p = this.plots.get(key);
+    const y = p ? p.plot.data[1] : [];
+    return y.length ? y[y.length - 1] : null;
   }
 }
