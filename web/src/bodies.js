@@ -42,8 +42,8 @@ async function meshGeometry(url) {
   throw new Error(`mesh ${url}: only .stl and .obj meshes are understood`);
 }
 
-// Returns a THREE.Object3D for one scene body; meshes load in the background.
-export function makeBody(desc, onError) {
+// Returns a THREE.Object3D for one scene body; meshes load in the background (onLoaded() then).
+export function makeBody(desc, onError, onLoaded = () => {}) {
   const group = new THREE.Group();
   group.name = desc.name;
   group.userData.bone = isBone(desc.name);
@@ -56,7 +56,7 @@ export function makeBody(desc, onError) {
     group.add(mesh);
   };
   const com = desc.com_m || [0, 0, 0];
-  if (desc.mesh_url) meshGeometry(desc.mesh_url).then((g) => add(g.translate(-com[0], -com[1], -com[2])), onError);
+  if (desc.mesh_url) meshGeometry(desc.mesh_url).then((g) => { add(g.translate(-com[0], -com[1], -com[2])); onLoaded(); }, onError);
   else {
     const geom = shapeGeometry(desc.shape, desc.size_m || [0.05, 0.05, 0.05]);
     if (geom) add(geom);

@@ -319,7 +319,7 @@ $('csv').onclick = () => {
 };
 $('png').onclick = () => { applyLatest(); download(`partus-session${state.session}-t${state.simTime.toFixed(2)}.png`, view.png()); };
 // A student's own camera move (a preset, a drag, the wheel) ends following the instructor.
-for (const b of document.querySelectorAll('[data-preset]')) b.onclick = () => { if (follow.on) setFollow(false); view.setPreset(b.dataset.preset); };
+for (const b of document.querySelectorAll('[data-preset]')) b.onclick = () => { if (follow.on) setFollow(false); view.choosePreset(b.dataset.preset); };
 view.onUserCamera = () => { if (follow.on) setFollow(false); };
 view.onCameraChange = shareView;
 followBox.onchange = () => setFollow(followBox.checked);

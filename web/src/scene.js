@@ -32,7 +32,7 @@ export class SceneView {
     this.onUserCamera = () => {};
     this.controls.addEventListener('change', () => { this.dirty = true; this.onCameraChange(); });
     this.controls.addEventListener('end', () => this.onCameraChange());
-    this.controls.addEventListener('start', () => this.onUserCamera());
+    this.controls.addEventListener('start', () => { this.userMoved = true; this.onUserCamera(); });
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x445566, 1.6));
     const key = new THREE.DirectionalLight(0xffffff, 1.8);
     key.position.set(0.6, 1.0, 0.9);
@@ -49,6 +49,7 @@ export class SceneView {
     this.show = { bones: true, tissues: true, fetus: true, contacts: true };
     this.follow = null;
     this.guide = null; // the instructor's view the camera follows, or null
+    this.userMoved = false; // the user orbited, panned or zoomed: meshes arriving later leave the camera be
     this.glide = null;
     this.dirty = true;
     this.renders = 0;
@@ -80,7 +81,7 @@ export class SceneView {
     this.tissues.clear();
     this.contacts.clear();
     for (const b of desc.bodies || []) {
-      const obj = makeBody(b, this.onError);
+      const obj = makeBody(b, this.onError, () => this.meshLoaded());
       this.root.add(obj);
       this.bodies.push(obj);
     }
@@ -106,9 +107,13 @@ export class SceneView {
     this.dirty = true;
   }
 
-  // A mesh arrived: draw the newest displacements on it and frame the view again with it.
+  // A tissue mesh arrived: draw the newest displacements on it and frame the view again with it.
   tissueLoaded() {
     this.drawTissues();
+    this.meshLoaded();
+  }
+
+  meshLoaded() {
     this.frameBounds();
     this.dirty = true;
   }
@@ -164,11 +169,19 @@ export class SceneView {
     this.dirty = true;
   }
 
+  // Presets frame what the scene holds so far; the camera itself moves only while the user has
+  // not taken it, so an orbit made before a mesh arrived stays.
   frameBounds() {
     const box = new THREE.Box3().setFromObject(this.root);
     this.radius = box.isEmpty() ? 0.2 : Math.max(0.08, box.getBoundingSphere(new THREE.Sphere()).radius);
     this.centre = box.isEmpty() ? new THREE.Vector3() : box.getCenter(new THREE.Vector3());
-    if (this.preset && !this.follow && !this.guide) this.setPreset(this.preset);
+    if (this.preset && !this.follow && !this.guide && !this.userMoved) this.setPreset(this.preset);
+  }
+
+  // A preset button: the user asks for this framing, which later meshes may refine again.
+  choosePreset(name) {
+    this.userMoved = false;
+    this.setPreset(name);
   }
 
   setPreset(name) {
