@@ -11,11 +11,9 @@ import { Timeline } from './timeline.js';
 import { Panel } from './panel.js';
 import { movementOf } from './cardinal.js';
 import { resolveQuantities, positionName, stationWords, metricIndex, LABOUR_SIGNS } from './quantities.js';
+import { QualityPolicy, SLOW_FRAMES_HZ, SETTLE_MS } from './quality.js';
 
 const PLOT_INTERVAL_MS = 200;
-const SLOW_FRAMES_HZ = 10;
-const LOW_FPS = 24;
-const MIN_RATE_HZ = 5;
 const VIEW_SEND_MS = 100; // an instructor's camera goes out at most ten times a second
 
 const $ = (id) => document.getElementById(id);
@@ -27,7 +25,7 @@ const wsUrl = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.hos
 const state = {
   role: null, session: params.get('session') ? Number(params.get('session')) : null,
   scene: null, running: false, frames: 0, lastSeq: 0, simTime: 0,
-  frameTimes: [], frameHz: 0, fps: 0, errors: [], startRotation: null, lowDetail: false, rateHz: 0, labour: false, tissues: false,
+  frameTimes: [], frameHz: 0, fps: 0, drawMs: 0, errors: [], startRotation: null, lowDetail: false, labour: false, tissues: false,
   replay: false, sharesView: false,
 };
 // Students' "follow instructor camera": on by default for a role that cannot set the view itself.
@@ -92,7 +90,7 @@ async function resync() {
   state.session = chosen.session;
   state.running = chosen.running;
   state.replay = chosen.state === 'replay';
-  state.rateHz = 0;
+  quality.resubscribed();
   await conn.request('subscribe', { session: state.session });
   // the server may be a new one, or the session another: it gets this camera again
   viewSent = null;
@@ -262,17 +260,19 @@ function describePosition() {
 }
 
 // Rendering follows the display; plots and the status line refresh a few times a second.
-let lastPlot = 0, fpsCount = 0, fpsT = performance.now(), lowSince = 0;
+let lastPlot = 0, fpsCount = 0, fpsT = performance.now(), drawTotal = 0;
 function applyLatest() {
   if (latestFrame) { view.applyFrame(latestFrame); latestFrame = null; }
 }
 
 function tick(now) {
+  const t0 = performance.now();
   applyLatest();
-  if (view.render()) fpsCount++;
+  if (view.render()) { fpsCount++; drawTotal += performance.now() - t0; }
   if (now - fpsT >= 1000) {
     state.fps = (fpsCount * 1000) / (now - fpsT);
-    fpsCount = 0; fpsT = now;
+    state.drawMs = fpsCount ? drawTotal / fpsCount : 0;
+    fpsCount = 0; fpsT = now; drawTotal = 0;
     const n = state.frameTimes.length;
     state.frameHz = n > 1 ? ((n - 1) * 1000) / (state.frameTimes[n - 1] - state.frameTimes[0]) : 0;
     adaptQuality(now);
@@ -287,23 +287,21 @@ function tick(now) {
   requestAnimationFrame(tick);
 }
 
-// Frames arriving faster than we draw them: lower the resolution first, then keep it low.
+// Slow drawing or slow frames: the measured policy of quality.js, and what it did in words.
+const quality = new QualityPolicy({
+  setPixelRatio: (r) => view.setPixelRatio(r),
+  setSurfaceOnly: () => view.setSurfaceOnly(true),
+  limitRate: (hz) => conn.request('subscribe', { session: state.session, rate_hz: hz }).catch(notify),
+});
 function adaptQuality(now) {
-  const slow = state.frameHz > 0 && state.frameHz < SLOW_FRAMES_HZ;
-  const busy = state.fps > 0 && state.fps < LOW_FPS && state.frameHz > state.fps;
-  if (busy) {
-    if (!lowSince) lowSince = now;
-    if (now - lowSince > 2000 && view.pixelRatio > 0.5) { view.setPixelRatio(view.pixelRatio / 2); lowSince = 0; }
-    // Still behind at the lowest resolution: ask the server for no more frames than we draw.
-    else if (now - lowSince > 2000 && !state.rateHz) {
-      state.rateHz = Math.max(MIN_RATE_HZ, Math.floor(state.fps));
-      conn.request('subscribe', { session: state.session, rate_hz: state.rateHz }).catch(notify);
-      lowSince = 0;
-    }
-  } else lowSince = 0;
+  const settled = now - view.changedAt > SETTLE_MS;
+  quality.update({ now, drawMs: settled ? state.drawMs : null, fps: state.fps, frameHz: state.frameHz, running: state.running,
+                   offeredHz: state.scene?.frame_rate_hz || 0, pixelRatio: view.pixelRatio });
+  const slow = state.running && state.frameHz > 0 && state.frameHz < SLOW_FRAMES_HZ;
   state.lowDetail = view.pixelRatio < Math.min(2, window.devicePixelRatio || 1);
   $('quality').textContent = [slow ? `slow link: ${state.frameHz.toFixed(1)} frames/s` : '',
-    state.lowDetail ? 'reduced resolution' : '', state.rateHz ? `frames limited to ${state.rateHz}/s` : ''].filter(Boolean).join(', ');
+    state.lowDetail ? 'reduced resolution' : '', quality.surfaceOnly ? 'tissues as plain surfaces' : '',
+    quality.rateHz ? `frames limited to ${quality.rateHz}/s` : ''].filter(Boolean).join(', ');
 }
 
 function download(name, href) {
@@ -330,7 +328,8 @@ window.partus = {
   get status() {
     return { role: state.role, session: state.session, connected: conn.connected, connects: conn.connects,
              frames: state.frames, seq: state.lastSeq, simTime: state.simTime, running: state.running,
-             fps: state.fps, frameHz: state.frameHz, frameBytes: conn.lastFrameBytes, samples: series.length,
+             fps: state.fps, frameHz: state.frameHz, drawMs: state.drawMs, surfaceOnly: quality.surfaceOnly, rateHz: quality.rateHz,
+             frameBytes: conn.lastFrameBytes, samples: series.length,
              plotPoints: Object.fromEntries([...plots.plots.keys()].map((k) => [k, plots.points(k)])),
              plotLast: Object.fromEntries([...plots.plots.keys()].map((k) => [k, plots.last(k)])),
              bodies: view.bodies.map((b) => b.name), metrics: metricNames, errors: state.errors.slice(),

@@ -47,6 +47,8 @@ export class SceneView {
     this.contacts = new Contacts();
     this.scene.add(this.contacts.group);
     this.show = { bones: true, tissues: true, fetus: true, contacts: true };
+    this.surfaceOnly = false; // tissues drawn as plain surfaces (quality.js)
+    this.changedAt = performance.now(); // when meshes, materials or the resolution last changed
     this.follow = null;
     this.guide = null; // the instructor's view the camera follows, or null
     this.userMoved = false; // the user orbited, panned or zoomed: meshes arriving later leave the camera be
@@ -69,6 +71,7 @@ export class SceneView {
   }
 
   setPixelRatio(r) {
+    this.changedAt = performance.now();
     this.pixelRatio = r;
     this.renderer.setPixelRatio(r);
     this.resize();
@@ -88,12 +91,14 @@ export class SceneView {
     this.legendMax = 0;
     for (const t of desc.tissues || []) {
       const tissue = new Tissue(t);
+      tissue.setPlain(this.surfaceOnly);
       this.tissues.set(t.id, tissue);
       this.root.add(tissue.group);
       if (t.mesh_url) tissue.load(t.mesh_url).then(() => this.tissueLoaded(), this.onError);
     }
     if (this.tissues.size) drawLegend(this.legend, 1);
     this.applyVisibility();
+    this.changedAt = performance.now();
     this.framed = false;
     this.dirty = true;
   }
@@ -102,7 +107,7 @@ export class SceneView {
     for (const b of this.bodies) b.visible = b.userData.bone ? this.show.bones : this.show.fetus;
     for (const t of this.tissues.values()) t.group.visible = this.show.tissues;
     this.contacts.group.visible = this.show.contacts;
-    this.legend.hidden = this.tissues.size === 0 || !this.show.tissues;
+    this.legend.hidden = this.tissues.size === 0 || !this.show.tissues || this.surfaceOnly;
     this.drawTissues();
     this.dirty = true;
   }
@@ -114,6 +119,7 @@ export class SceneView {
   }
 
   meshLoaded() {
+    this.changedAt = performance.now();
     this.frameBounds();
     this.dirty = true;
   }
@@ -131,11 +137,19 @@ export class SceneView {
   }
 
   tissueStatus() {
-    return { shown: this.show.tissues, legendMaxMm: 1000 * this.legendMax, legendShown: !this.legend.hidden, simTime: this.drawnTime,
+    return { shown: this.show.tissues, surfaceOnly: this.surfaceOnly, legendMaxMm: 1000 * this.legendMax, legendShown: !this.legend.hidden, simTime: this.drawnTime,
              list: [...this.tissues.values()].map((t) => t.status()) };
   }
 
   setShown(what, on) { this.show[what] = on; this.applyVisibility(); }
+
+  // Tissues drawn as plain surfaces: shaded by face, one colour, no displacement legend.
+  setSurfaceOnly(on) {
+    this.changedAt = performance.now();
+    this.surfaceOnly = on;
+    for (const t of this.tissues.values()) t.setPlain(on);
+    this.applyVisibility();
+  }
 
   contactStatus() { return this.contacts.status(); }
 

@@ -4,6 +4,8 @@
 import * as THREE from 'three';
 import { colourAt } from './colormap.js';
 
+const PLAIN_COLOUR = 0xc98f8f;
+
 export class Tissue {
   constructor(desc) {
     this.id = desc.id;
@@ -16,6 +18,18 @@ export class Tissue {
     this.last = null;     // the newest displacements received (Float32Array nnode x 3, m)
     this.stale = false;   // `last` is not drawn yet (mesh still loading, or hidden)
     this.updates = 0;
+    this.plain = false;   // a plain surface: no displacement colours, normals from the faces
+  }
+
+  setPlain(on) {
+    this.plain = on;
+    if (!this.mesh) return;
+    const mat = this.mesh.material;
+    mat.vertexColors = !on;
+    mat.flatShading = on;
+    mat.color.set(on ? PLAIN_COLOUR : 0xffffff);
+    mat.needsUpdate = true;
+    this.stale = true;
   }
 
   async load(url) {
@@ -39,6 +53,7 @@ export class Tissue {
     const mat = new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.8, side: THREE.DoubleSide });
     this.mesh = new THREE.Mesh(geom, mat);
     this.group.add(this.mesh);
+    this.setPlain(this.plain);
   }
 
   // disp: Float32Array nnode x 3 (m), the newest displacements; drawn by redraw().
@@ -60,11 +75,13 @@ export class Tissue {
       pos.array[i] = this.rest[i] + ux; pos.array[i + 1] = this.rest[i + 1] + uy; pos.array[i + 2] = this.rest[i + 2] + uz;
       const u = Math.hypot(ux, uy, uz);
       if (u > max) max = u;
-      colourAt(u / scaleMax, col.array, i);
+      if (!this.plain) colourAt(u / scaleMax, col.array, i);
     }
     pos.needsUpdate = true;
-    col.needsUpdate = true;
-    this.mesh.geometry.computeVertexNormals();
+    if (!this.plain) {
+      col.needsUpdate = true;
+      this.mesh.geometry.computeVertexNormals();
+    }
     this.mesh.geometry.computeBoundingSphere();
     this.maxDisp = max;
     this.stale = false;
@@ -75,7 +92,7 @@ export class Tissue {
   // What is drawn, for scripts and tests: the largest displacement, the reddest vertex colour,
   // the mean colour and a sum over the vertex positions.
   status() {
-    const out = { id: this.id, name: this.name, nnode: this.nnode, loaded: !!this.rest, visible: this.group.visible,
+    const out = { id: this.id, name: this.name, nnode: this.nnode, loaded: !!this.rest, visible: this.group.visible, plain: this.plain,
                   updates: this.updates, maxDispMm: 1000 * this.maxDisp, maxRed: 0, meanColour: [0, 0, 0], positionSum: 0 };
     if (!this.rest) return out;
     const col = this.mesh.geometry.attributes.color.array, pos = this.mesh.geometry.attributes.position.array;
