@@ -4,6 +4,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { makeBody } from './bodies.js';
 import { Tissue } from './tissues.js';
+import { Contacts, FULL_N } from './contacts.js';
 import { drawLegend } from './colormap.js';
 
 const PRESETS = {
@@ -11,7 +12,6 @@ const PRESETS = {
   side: { dir: [1, 0, 0], up: [0, 1, 0] },
   top: { dir: [0, 1, 0], up: [0, 0, 1] },
 };
-const CONTACT_GLOW_N = 50; // contact force at which a body glows fully red
 const GLIDE_MS = 300; // a camera that follows the instructor's glides to each new view in this time
 
 export class SceneView {
@@ -32,7 +32,7 @@ export class SceneView {
     this.onUserCamera = () => {};
     this.controls.addEventListener('change', () => { this.dirty = true; this.onCameraChange(); });
     this.controls.addEventListener('end', () => this.onCameraChange());
-    this.controls.addEventListener('start', () => this.onUserCamera());
+    this.controls.addEventListener('start', () => { this.userMoved = true; this.onUserCamera(); });
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x445566, 1.6));
     const key = new THREE.DirectionalLight(0xffffff, 1.8);
     key.position.set(0.6, 1.0, 0.9);
@@ -44,9 +44,14 @@ export class SceneView {
     this.scene.add(this.root);
     this.bodies = [];
     this.tissues = new Map();
-    this.show = { bones: true, tissues: true, fetus: true };
+    this.contacts = new Contacts();
+    this.scene.add(this.contacts.group);
+    this.show = { bones: true, tissues: true, fetus: true, contacts: true };
+    this.surfaceOnly = false; // tissues drawn as plain surfaces (quality.js)
+    this.changedAt = performance.now(); // when meshes, materials or the resolution last changed
     this.follow = null;
     this.guide = null; // the instructor's view the camera follows, or null
+    this.userMoved = false; // the user orbited, panned or zoomed: meshes arriving later leave the camera be
     this.glide = null;
     this.dirty = true;
     this.renders = 0;
@@ -66,6 +71,7 @@ export class SceneView {
   }
 
   setPixelRatio(r) {
+    this.changedAt = performance.now();
     this.pixelRatio = r;
     this.renderer.setPixelRatio(r);
     this.resize();
@@ -76,23 +82,23 @@ export class SceneView {
     this.root.clear();
     this.bodies = [];
     this.tissues.clear();
-    this.metricIndex = {};
-    const metrics = desc.metrics || [];
+    this.contacts.clear();
     for (const b of desc.bodies || []) {
-      const obj = makeBody(b, this.onError);
-      obj.userData.contact = Math.max(metrics.indexOf(`contact_${b.name}_n`), metrics.indexOf(`${b.name}_contact_n`));
+      const obj = makeBody(b, this.onError, () => this.meshLoaded());
       this.root.add(obj);
       this.bodies.push(obj);
     }
     this.legendMax = 0;
     for (const t of desc.tissues || []) {
       const tissue = new Tissue(t);
+      tissue.setPlain(this.surfaceOnly);
       this.tissues.set(t.id, tissue);
       this.root.add(tissue.group);
       if (t.mesh_url) tissue.load(t.mesh_url).then(() => this.tissueLoaded(), this.onError);
     }
     if (this.tissues.size) drawLegend(this.legend, 1);
     this.applyVisibility();
+    this.changedAt = performance.now();
     this.framed = false;
     this.dirty = true;
   }
@@ -100,14 +106,20 @@ export class SceneView {
   applyVisibility() {
     for (const b of this.bodies) b.visible = b.userData.bone ? this.show.bones : this.show.fetus;
     for (const t of this.tissues.values()) t.group.visible = this.show.tissues;
-    this.legend.hidden = this.tissues.size === 0 || !this.show.tissues;
+    this.contacts.group.visible = this.show.contacts;
+    this.legend.hidden = this.tissues.size === 0 || !this.show.tissues || this.surfaceOnly;
     this.drawTissues();
     this.dirty = true;
   }
 
-  // A mesh arrived: draw the newest displacements on it and frame the view again with it.
+  // A tissue mesh arrived: draw the newest displacements on it and frame the view again with it.
   tissueLoaded() {
     this.drawTissues();
+    this.meshLoaded();
+  }
+
+  meshLoaded() {
+    this.changedAt = performance.now();
     this.frameBounds();
     this.dirty = true;
   }
@@ -125,11 +137,21 @@ export class SceneView {
   }
 
   tissueStatus() {
-    return { shown: this.show.tissues, legendMaxMm: 1000 * this.legendMax, legendShown: !this.legend.hidden, simTime: this.drawnTime,
+    return { shown: this.show.tissues, surfaceOnly: this.surfaceOnly, legendMaxMm: 1000 * this.legendMax, legendShown: !this.legend.hidden, simTime: this.drawnTime,
              list: [...this.tissues.values()].map((t) => t.status()) };
   }
 
   setShown(what, on) { this.show[what] = on; this.applyVisibility(); }
+
+  // Tissues drawn as plain surfaces: shaded by face, one colour, no displacement legend.
+  setSurfaceOnly(on) {
+    this.changedAt = performance.now();
+    this.surfaceOnly = on;
+    for (const t of this.tissues.values()) t.setPlain(on);
+    this.applyVisibility();
+  }
+
+  contactStatus() { return this.contacts.status(); }
 
   bodyByName(name) { return this.bodies.find((b) => b.name === name) || null; }
 
@@ -140,10 +162,13 @@ export class SceneView {
       const o = this.bodies[i];
       o.position.set(p[7 * i], p[7 * i + 1], p[7 * i + 2]);
       o.quaternion.set(p[7 * i + 3], p[7 * i + 4], p[7 * i + 5], p[7 * i + 6]);
-      const k = o.userData.contact;
-      if (k >= 0 && frame.metrics) {
-        const glow = Math.min(1, Math.abs(frame.metrics[k]) / CONTACT_GLOW_N);
-        o.userData.material.emissive.setRGB(0.8 * glow, 0.05 * glow, 0.05 * glow);
+    }
+    if (frame.contacts) {
+      this.contacts.set(frame.contacts);
+      // a touched fetal body glows with the force on it, while contacts are shown
+      for (let i = 0; i < this.bodies.length; i++) {
+        const glow = this.show.contacts && !this.bodies[i].userData.bone ? Math.min(1, this.contacts.forceOn(i) / FULL_N) : 0;
+        this.bodies[i].userData.material.emissive.setRGB(0.6 * glow, 0.04 * glow, 0.04 * glow);
       }
     }
     for (const [id, disp] of frame.displacements || []) {
@@ -158,11 +183,19 @@ export class SceneView {
     this.dirty = true;
   }
 
+  // Presets frame what the scene holds so far; the camera itself moves only while the user has
+  // not taken it, so an orbit made before a mesh arrived stays.
   frameBounds() {
     const box = new THREE.Box3().setFromObject(this.root);
     this.radius = box.isEmpty() ? 0.2 : Math.max(0.08, box.getBoundingSphere(new THREE.Sphere()).radius);
     this.centre = box.isEmpty() ? new THREE.Vector3() : box.getCenter(new THREE.Vector3());
-    if (this.preset && !this.follow && !this.guide) this.setPreset(this.preset);
+    if (this.preset && !this.follow && !this.guide && !this.userMoved) this.setPreset(this.preset);
+  }
+
+  // A preset button: the user asks for this framing, which later meshes may refine again.
+  choosePreset(name) {
+    this.userMoved = false;
+    this.setPreset(name);
   }
 
   setPreset(name) {
