@@ -23,6 +23,11 @@ struct pt_implicit {
     double *utilde;     /* nnode x 3: inertial reference of a dynamic step */
     double *dc;         /* nnode x 3: move of the prescribed components in this increment */
     double area;        /* (total volume)^(2/3), m^2 */
+    /* average nodal pressure element: nodal pressures, one patch's nodes and dJ_n/du */
+    double *pn;         /* nnode */
+    int *patch;         /* patch_cap */
+    double *grad;       /* 3 patch_cap */
+    int patch_cap;
 };
 
 pt_implicit_opts pt_implicit_default_opts(void) { return (pt_implicit_opts){1e-10, 30, 64}; }
@@ -37,9 +42,13 @@ static cholmod_sparse *assemble(pt_implicit *im, double kappa, const double *dc,
     int *ti = T->i, *tj = T->j;
     double *tx = T->x;
     size_t nz = 0;
+    const int anp = m->element == PTT_TLED_ANP;
+    for (int n = 0; n < m->nnode && anp; n++) im->pn[n] = m->material.bulk * ptu_tled_nodal_dilatation(m, im->u, n);
     for (int e = 0; e < m->nelem; e++) {
         double K[144];
-        if (pt_tled_element_tangent(m, e, im->u, K) != 0) return NULL;
+        double pbar = 0;
+        for (int a = 0; a < 4 && anp; a++) pbar += 0.25 * im->pn[m->elem[a * m->nelem + e]];
+        if (ptu_tled_element_tangent_p(m, e, im->u, anp ? &pbar : NULL, K) != 0) return NULL;
         int d[12], gd[12];
         for (int a = 0; a < 4; a++)
             for (int i = 0; i < 3; i++) {
@@ -55,6 +64,26 @@ static cholmod_sparse *assemble(pt_implicit *im, double kappa, const double *dc,
                 tj[nz] = d[q];
                 tx[nz] = K[p * 12 + q];
                 nz++;
+            }
+        }
+    }
+    /* The nodal volumetric energy V_n K/2 (J_n - 1)^2: V_n K dJ_n/du (dJ_n/du)^T over the patch
+     * (its second derivative of J_n goes with the elements' pressure term above). */
+    for (int n = 0; n < m->nnode && anp; n++) {
+        int np = ptu_tled_patch(m, n, im->patch, im->patch_cap);
+        if (ptu_tled_nodal_gradient(m, n, im->u, im->patch, np, im->grad) != 0) return NULL;
+        const double kn = m->nodal_vol[n] * m->material.bulk;
+        for (int p = 0; p < 3 * np; p++) {
+            int gp = 3 * im->patch[p / 3] + p % 3, dp = im->dof[gp];
+            if (dp < 0) continue;
+            for (int q = 0; q < 3 * np; q++) {
+                int gq = 3 * im->patch[q / 3] + q % 3, dq = im->dof[gq];
+                double k = kn * im->grad[p] * im->grad[q];
+                if (dq < 0 && dc) b[dp] -= k * dc[gq];
+                if (dq < dp) continue;
+                ti[nz] = dp;
+                tj[nz] = dq;
+                tx[nz++] = k;
             }
         }
     }
@@ -85,6 +114,9 @@ void pt_implicit_free(pt_implicit *im)
     free(im->f);
     free(im->utilde);
     free(im->dc);
+    free(im->pn);
+    free(im->patch);
+    free(im->grad);
     free(im);
 }
 
@@ -125,6 +157,27 @@ pt_implicit *pt_implicit_create(const pt_tled_model *m, char *err, size_t errsz)
         return NULL;
     }
     size_t cap = (size_t)m->nelem * 78 + (size_t)nd;
+    if (m->element == PTT_TLED_ANP) {
+        /* A patch has at most 4 nodes per element around its node. */
+        size_t pc = 0;
+        for (int n = 0; n < m->nnode; n++) {
+            size_t v = 4 * (size_t)(m->slot_ptr[n + 1] - m->slot_ptr[n]);
+            if (v > pc) pc = v;
+        }
+        im->patch_cap = (int)pc;
+        im->pn = calloc(n3 / 3, sizeof *im->pn);
+        im->patch = malloc(pc * sizeof *im->patch);
+        im->grad = malloc(3 * pc * sizeof *im->grad);
+        if (!im->pn || !im->patch || !im->grad) {
+            pt_implicit_free(im);
+            ptu_tled_errf(err, errsz, "implicit: out of memory");
+            return NULL;
+        }
+        for (int n = 0; n < m->nnode; n++) {
+            size_t w = 3 * (size_t)ptu_tled_patch(m, n, im->patch, im->patch_cap);
+            cap += w * (w + 1) / 2;
+        }
+    }
     im->T = cholmod_allocate_triplet((size_t)nd, (size_t)nd, cap, 1, CHOLMOD_REAL, &im->c);
     im->rhs = cholmod_zeros((size_t)nd, 1, CHOLMOD_REAL, &im->c);
     if (!im->T || !im->rhs) {

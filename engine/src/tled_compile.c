@@ -26,6 +26,7 @@ void pt_tled_model_free(pt_tled_model *m)
     free(m->elem);
     free(m->dhdx);
     free(m->vol);
+    free(m->nodal_vol);
     free(m->mass);
     free(m->inv_mass);
     free(m->slot_ptr);
@@ -45,6 +46,7 @@ static int alloc_model(pt_tled_model *m, int nnode, int nelem)
     m->elem = malloc(ne * 4 * sizeof *m->elem);
     m->dhdx = malloc(ne * 9 * sizeof *m->dhdx);
     m->vol = malloc(ne * sizeof *m->vol);
+    m->nodal_vol = calloc(nn, sizeof *m->nodal_vol);
     m->mass = calloc(nn, sizeof *m->mass);
     m->inv_mass = malloc(nn * sizeof *m->inv_mass);
     m->slot_ptr = calloc(nn + 1, sizeof *m->slot_ptr);
@@ -52,7 +54,7 @@ static int alloc_model(pt_tled_model *m, int nnode, int nelem)
     m->dmask = calloc(nn, 1);
     m->dvalue = calloc(nn * 3, sizeof *m->dvalue);
     m->load = calloc(nn * 3, sizeof *m->load);
-    return m->x0 && m->elem && m->dhdx && m->vol && m->mass && m->inv_mass && m->slot_ptr && m->slot &&
+    return m->x0 && m->elem && m->dhdx && m->vol && m->nodal_vol && m->mass && m->inv_mass && m->slot_ptr && m->slot &&
                    m->dmask && m->dvalue && m->load
                ? 0
                : -1;
@@ -67,6 +69,11 @@ static int check_def(const pt_tled_def *d, char *err, size_t errsz)
     }
     if (!(mt->shear > 0 && mt->shear < 1e12) || !(mt->bulk > 0 && mt->bulk < 1e13)) {
         ptu_tled_errf(err, errsz, "tled: shear %g Pa and bulk %g Pa must be positive and finite", mt->shear, mt->bulk);
+        return -1;
+    }
+    if (d->element != PTT_TLED_LINEAR && d->element != PTT_TLED_ANP) {
+        ptu_tled_errf(err, errsz, "tled: element formulation %d is neither linear (%d) nor average nodal pressure (%d)",
+                      (int)d->element, PTT_TLED_LINEAR, PTT_TLED_ANP);
         return -1;
     }
     if (!(d->damping >= 0 && d->damping < 1e6)) {
@@ -164,6 +171,7 @@ int pt_tled_compile(const pt_tetmesh *mesh, const pt_tled_def *def, pt_tled_mode
         return -1;
     }
     m->material = def->material;
+    m->element = def->element;
     m->damping = def->damping;
     m->min_jacobian = def->min_jacobian;
     m->parallel_min_elems = def->parallel_min_elems;
@@ -186,12 +194,18 @@ int pt_tled_compile(const pt_tetmesh *mesh, const pt_tled_def *def, pt_tled_mode
             gmax = fmax(gmax, sqrt(gx * gx + gy * gy + gz * gz));
         }
         min_alt = fmin(min_alt, 1.0 / gmax);
-        for (int a = 0; a < 4; a++) m->mass[mesh->elem[4 * e + a]] += def->material.density * v / 4.0;
+        for (int a = 0; a < 4; a++) {
+            m->nodal_vol[mesh->elem[4 * e + a]] += v / 4.0;
+            m->mass[mesh->elem[4 * e + a]] += def->material.density * v / 4.0;
+        }
     }
     const pt_tled_material *mt = &def->material;
     m->wave_speed = sqrt((mt->bulk + 4.0 * mt->shear / 3.0) / mt->density);
     m->min_altitude = min_alt;
     m->dt_critical = min_alt / m->wave_speed;
+    /* Also a bound for the average nodal pressure element: at rest its nodal volumetric energy,
+     * sum V_n K/2 (sum_e w_ne (J_e - 1))^2 with weights w_ne summing to 1, is at most the
+     * elements' sum V_e K/2 (J_e - 1)^2 (Jensen), so its stiffness and frequencies are lower. */
     m->dt_bound = element_bound(m);
     m->dt_stable = def->safety * m->dt_bound;
     m->mass_scale = 1.0;

@@ -51,18 +51,35 @@ void pt_tled_pk2(const pt_tled_material *mat, const double X[9], double S[9])
     for (int k = 0; k < 9; k++) S[k] = b * Ci[k] + (k % 4 == 0 ? a : 0.0);
 }
 
+double ptu_tled_nodal_dilatation(const pt_tled_model *m, const double *u, int n)
+{
+    double dv = 0;
+    for (int s = m->slot_ptr[n]; s < m->slot_ptr[n + 1]; s++) {
+        int e = (m->slot[s] / 3) % m->nelem;
+        double X[9], g[4][3];
+        ptu_tled_element_F(m, e, u, X, g);
+        dv += 0.25 * m->vol[e] * (det3(X) - 1.0);
+    }
+    return dv / m->nodal_vol[n];
+}
+
 double pt_tled_strain_energy(const pt_tled_model *m, const double *u)
 {
     double w = 0;
     const double mu = m->material.shear, K = m->material.bulk;
-    /* A serial sum in element order: the same value for any thread count. */
+    const int anp = m->element == PTT_TLED_ANP;
+    /* Serial sums in element and node order: the same value for any thread count. */
     for (int e = 0; e < m->nelem; e++) {
         double X[9], g[4][3];
         ptu_tled_element_F(m, e, u, X, g);
         double J = det3(X);
         double I1 = 0;
         for (int k = 0; k < 9; k++) I1 += X[k] * X[k];
-        w += m->vol[e] * (0.5 * mu * (pow(J, -2.0 / 3.0) * I1 - 3.0) + 0.5 * K * (J - 1.0) * (J - 1.0));
+        w += m->vol[e] * (0.5 * mu * (pow(J, -2.0 / 3.0) * I1 - 3.0) + (anp ? 0.0 : 0.5 * K * (J - 1.0) * (J - 1.0)));
+    }
+    for (int n = 0; n < m->nnode && anp; n++) {
+        double d = ptu_tled_nodal_dilatation(m, u, n);
+        w += m->nodal_vol[n] * 0.5 * K * d * d;
     }
     return w;
 }

@@ -10,9 +10,13 @@
 
 /* Both loops vectorise (omp simd); the clones pick the widest vector unit at load time. The
  * same operations run in every lane and in the scalar remainder (no contraction: ISO C mode
- * compiles with -ffp-contract=off), so results do not depend on where a block starts. */
-__attribute__((target_clones("avx512f", "avx2", "default"))) static int
-element_block(const pt_tled_model *m, const double *restrict u, double *restrict fe, int e0, int n)
+ * compiles with -ffp-contract=off), so results do not depend on where a block starts.
+ * pn (nnode nodal pressures) selects the average nodal pressure element: the volumetric
+ * stress is then the mean of the corners' pressures instead of K (J - 1). anp is a constant
+ * in each caller, so each element formulation gets its own loop. */
+static inline __attribute__((always_inline)) int element_block_impl(const pt_tled_model *m, const double *restrict u,
+                                                                    const double *restrict pn, double *restrict fe,
+                                                                    int e0, int n, const int anp)
 {
     const int ne = m->nelem;
     const int *restrict en = m->elem;
@@ -92,7 +96,13 @@ element_block(const pt_tled_model *m, const double *restrict u, double *restrict
         /* S = mu J^-2/3 (I - trC/3 C^-1) + K J (J - 1) C^-1, times the volume */
         double V = vol[e];
         double a = V * mu * pb[k];
-        double b = V * K * J * (J - 1.0) - a * (C00 + C11 + C22) / 3.0;
+        double b;
+        if (anp) {
+            double p = 0.25 * (pn[en[e]] + pn[en[ne + e]] + pn[en[2 * ne + e]] + pn[en[3 * ne + e]]);
+            b = V * J * p - a * (C00 + C11 + C22) / 3.0;
+        } else {
+            b = V * K * J * (J - 1.0) - a * (C00 + C11 + C22) / 3.0;
+        }
         double S00 = a + b * Ci00, S11 = a + b * Ci11, S22 = a + b * Ci22;
         double S01 = b * Ci01, S02 = b * Ci02, S12 = b * Ci12;
         /* P = X S */
@@ -129,15 +139,79 @@ element_block(const pt_tled_model *m, const double *restrict u, double *restrict
     return bad;
 }
 
-void ptu_tled_elements(const pt_tled_model *m, const double *u, double *fe, int *bad)
+__attribute__((target_clones("avx512f", "avx2", "default"))) static int
+element_block(const pt_tled_model *m, const double *restrict u, double *restrict fe, int e0, int n)
+{
+    return element_block_impl(m, u, NULL, fe, e0, n, 0);
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) static int
+element_block_anp(const pt_tled_model *m, const double *restrict u, const double *restrict pn, double *restrict fe,
+                  int e0, int n)
+{
+    return element_block_impl(m, u, pn, fe, e0, n, 1);
+}
+
+/* V_e (J_e - 1) / 4 of every element into the x component of each of its four slots in fe, for
+ * the nodal gather (J - 1 rather than J keeps the small changes exact near J = 1). */
+__attribute__((target_clones("avx512f", "avx2", "default"))) static void
+volume_block(const pt_tled_model *m, const double *restrict u, double *restrict fe, int e0, int n)
+{
+    const int ne = m->nelem;
+    const int *restrict en = m->elem;
+    const double *restrict g = m->dhdx;
+    const double *restrict vol = m->vol;
+#pragma omp simd
+    for (int k = 0; k < n; k++) {
+        int e = e0 + k;
+        int n3 = en[3 * ne + e];
+        double u3x = u[3 * n3], u3y = u[3 * n3 + 1], u3z = u[3 * n3 + 2];
+        double X00 = 1, X01 = 0, X02 = 0, X10 = 0, X11 = 1, X12 = 0, X20 = 0, X21 = 0, X22 = 1;
+#define PT_TLED_CORNER(a)                                                                          \
+    do {                                                                                         \
+        int na = en[(a) * ne + e];                                                               \
+        double dx = u[3 * na] - u3x, dy = u[3 * na + 1] - u3y, dz = u[3 * na + 2] - u3z;         \
+        double gx = g[(3 * (a)) * ne + e], gy = g[(3 * (a) + 1) * ne + e], gz = g[(3 * (a) + 2) * ne + e]; \
+        X00 += dx * gx, X01 += dx * gy, X02 += dx * gz;                                          \
+        X10 += dy * gx, X11 += dy * gy, X12 += dy * gz;                                          \
+        X20 += dz * gx, X21 += dz * gy, X22 += dz * gz;                                          \
+    } while (0)
+        PT_TLED_CORNER(0);
+        PT_TLED_CORNER(1);
+        PT_TLED_CORNER(2);
+#undef PT_TLED_CORNER
+        double J = X00 * (X11 * X22 - X12 * X21) - X01 * (X10 * X22 - X12 * X20) + X02 * (X10 * X21 - X11 * X20);
+        double q = 0.25 * vol[e] * (J - 1.0);
+        fe[3 * e] = q;
+        fe[3 * (ne + e)] = q;
+        fe[3 * (2 * ne + e)] = q;
+        fe[3 * (3 * ne + e)] = q;
+    }
+}
+
+void ptu_tled_elements(const pt_tled_model *m, const double *u, double *fe, double *pn, int *bad)
 {
     int mine = 0;
     int nblk = (m->nelem + BLK - 1) / BLK;
+    if (m->element == PTT_TLED_ANP) {
+#pragma omp for schedule(static)
+        for (int b = 0; b < nblk; b++) {
+            int e0 = b * BLK;
+            volume_block(m, u, fe, e0, m->nelem - e0 < BLK ? m->nelem - e0 : BLK);
+        }
+        const double K = m->material.bulk;
+#pragma omp for schedule(static)
+        for (int n = 0; n < m->nnode; n++) {
+            double dv = 0;
+            for (int s = m->slot_ptr[n]; s < m->slot_ptr[n + 1]; s++) dv += fe[m->slot[s]];
+            pn[n] = K * dv / m->nodal_vol[n];
+        }
+    }
 #pragma omp for schedule(static) nowait
     for (int b = 0; b < nblk; b++) {
         int e0 = b * BLK;
         int n = m->nelem - e0 < BLK ? m->nelem - e0 : BLK;
-        mine += element_block(m, u, fe, e0, n);
+        mine += m->element == PTT_TLED_ANP ? element_block_anp(m, u, pn, fe, e0, n) : element_block(m, u, fe, e0, n);
     }
     /* An integer sum: the same in any order. */
     if (mine) {
@@ -164,7 +238,8 @@ int pt_tled_internal_forces(const pt_tled_model *m, const double *u, double *fe,
     int bad = 0;
 #pragma omp parallel if (m->nelem >= m->parallel_min_elems)
     {
-        ptu_tled_elements(m, u, fe, &bad);
+        /* The pressures are consumed before the gather overwrites f_int. */
+        ptu_tled_elements(m, u, fe, f_int, &bad);
 #pragma omp for schedule(static)
         for (int n = 0; n < m->nnode; n++) ptu_tled_gather(m, fe, n, f_int + 3 * n);
     }

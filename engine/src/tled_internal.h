@@ -15,8 +15,25 @@ void ptu_tled_element_F(const pt_tled_model *m, int e, const double *u, double X
 
 /* Element nodal forces fe for displacements u. Call from inside a parallel region (it is an
  * orphaned omp for ending in a barrier); adds the number of inverted elements to *bad
- * (shared, set to 0 before the region). */
-void ptu_tled_elements(const pt_tled_model *m, const double *u, double *fe, int *bad);
+ * (shared, set to 0 before the region). pn (nnode) receives the nodal pressures of the average
+ * nodal pressure element (unused by the linear one). */
+void ptu_tled_elements(const pt_tled_model *m, const double *u, double *fe, double *pn, int *bad);
+/* J_n - 1 of node n at displacements u: the volume change of the quarter-elements around it
+ * over their reference volume (the average nodal pressure element's volumetric strain). */
+double ptu_tled_nodal_dilatation(const pt_tled_model *m, const double *u, int n);
+
+/* The element tangent of pt_tled_element_tangent; with pbar, for the average nodal pressure
+ * element: its volumetric stress is pbar J C^-1 with pbar held (the nodal part is apart). */
+int ptu_tled_element_tangent_p(const pt_tled_model *m, int e, const double *u, const double *pbar, double K[144]);
+
+/* The nodes of the elements around node n (n itself among them) into nodes; their count, or -1
+ * past cap. */
+int ptu_tled_patch(const pt_tled_model *m, int n, int *nodes, int cap);
+
+/* dJ_n/du of node n at displacements u over its patch (nodes, np from ptu_tled_patch) into grad
+ * (3 np). Returns 0, or -1 when an element around n is inverted. */
+int ptu_tled_nodal_gradient(const pt_tled_model *m, int n, const double *u, const int *nodes, int np, double *grad);
+
 /* Sum of the element forces on node n, in the fixed slot order. */
 void ptu_tled_gather(const pt_tled_model *m, const double *fe, int n, double f[3]);
 

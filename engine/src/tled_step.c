@@ -35,9 +35,10 @@ int pt_tled_scratch_init(const pt_tled_model *m, pt_tled_scratch *w, const pt_tl
     size_t n3 = (size_t)m->nnode * 3;
     w->fe = malloc((size_t)m->nelem * 12 * sizeof *w->fe);
     w->f_int = calloc(n3, sizeof *w->f_int);
+    w->p_node = calloc((size_t)m->nnode, sizeof *w->p_node);
     w->good_u = malloc(n3 * sizeof *w->good_u);
     w->good_u_prev = malloc(n3 * sizeof *w->good_u_prev);
-    if (!w->fe || !w->f_int || !w->good_u || !w->good_u_prev) {
+    if (!w->fe || !w->f_int || !w->p_node || !w->good_u || !w->good_u_prev) {
         pt_tled_scratch_free(w);
         return -1;
     }
@@ -53,6 +54,7 @@ void pt_tled_scratch_free(pt_tled_scratch *w)
 {
     free(w->fe);
     free(w->f_int);
+    free(w->p_node);
     free(w->good_u);
     free(w->good_u_prev);
     memset(w, 0, sizeof *w);
@@ -89,7 +91,7 @@ int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w
      * that completes their substep, and a failure ends every thread's loop at the same k. */
 #pragma omp parallel if (m->nelem >= m->parallel_min_elems)
     for (int k = 0; k < nsub; k++) {
-        ptu_tled_elements(m, s->u, w->fe, &bad);
+        ptu_tled_elements(m, s->u, w->fe, w->p_node, &bad);
         if (bad) {
 #pragma omp master
             fail_k = k;

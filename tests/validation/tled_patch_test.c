@@ -1,6 +1,8 @@
 /* Patch test: a constant-strain (here finite, homogeneous) deformation x = F X is reproduced
- * exactly on a distorted mesh. Interior nodes carry no force under the exact field; with the
- * boundary prescribed, the implicit solver and TLED driven to rest both recover F X inside. */
+ * exactly on a distorted mesh, by the linear and by the average nodal pressure tetrahedron
+ * (every nodal volume ratio is then det F, so the nodal pressure is the element's). Interior
+ * nodes carry no force under the exact field; with the boundary prescribed, the implicit solver
+ * and TLED driven to rest both recover F X inside. */
 #include "check.h"
 #include "partus/tled.h"
 
@@ -37,12 +39,13 @@ static void exact_field(const pt_tetmesh *mesh, double *u)
     }
 }
 
-static void interior_nodes_carry_no_force(void)
+static void interior_nodes_carry_no_force(ptt_tled_element element)
 {
     pt_tetmesh mesh;
     unsigned char interior[125];
     distorted_box(&mesh, interior);
     pt_tled_def def = pt_tled_default_def();
+    def.element = element;
     pt_tled_model m;
     char err[256];
     CHECK_MSG(pt_tled_compile(&mesh, &def, &m, err, sizeof err) == 0, "%s", err);
@@ -79,7 +82,7 @@ static void interior_nodes_carry_no_force(void)
 }
 
 /* Boundary prescribed to F X, interior free: both solvers must find F X inside. */
-static void solvers_recover_homogeneous_field(void)
+static void solvers_recover_homogeneous_field(ptt_tled_element element)
 {
     pt_tetmesh mesh;
     unsigned char interior[125];
@@ -91,6 +94,7 @@ static void solvers_recover_homogeneous_field(void)
     for (int n = 0; n < mesh.nnode; n++)
         if (!interior[n]) d[nd++] = (pt_tled_dirichlet){n, 7, {ue[3 * n], ue[3 * n + 1], ue[3 * n + 2]}};
     pt_tled_def def = pt_tled_default_def();
+    def.element = element;
     def.dirichlet = d, def.ndirichlet = nd;
     def.damping = 60;
     pt_tled_model m;
@@ -126,4 +130,10 @@ static void solvers_recover_homogeneous_field(void)
     pt_tetmesh_free(&mesh);
 }
 
-CHECK_MAIN("tled_patch", CASE(interior_nodes_carry_no_force), CASE(solvers_recover_homogeneous_field))
+static void linear_interior_nodes_carry_no_force(void) { interior_nodes_carry_no_force(PTT_TLED_LINEAR); }
+static void anp_interior_nodes_carry_no_force(void) { interior_nodes_carry_no_force(PTT_TLED_ANP); }
+static void linear_solvers_recover_homogeneous_field(void) { solvers_recover_homogeneous_field(PTT_TLED_LINEAR); }
+static void anp_solvers_recover_homogeneous_field(void) { solvers_recover_homogeneous_field(PTT_TLED_ANP); }
+
+CHECK_MAIN("tled_patch", CASE(linear_interior_nodes_carry_no_force), CASE(anp_interior_nodes_carry_no_force),
+           CASE(linear_solvers_recover_homogeneous_field), CASE(anp_solvers_recover_homogeneous_field))

@@ -51,9 +51,22 @@ typedef struct {
     double traction[3];
 } pt_tled_surface_load;
 
+/* The element formulation. Linear tetrahedra lock as the material nears incompressibility
+ * (every element must keep its own volume); the average nodal pressure tetrahedron (Bonet and
+ * Burton 1998; Joldes, Wittek and Miller 2009) measures the volume change per node instead:
+ * the volumetric energy is sum over nodes of V_n K/2 (J_n - 1)^2, J_n the volume ratio of the
+ * quarter-elements around node n, so an element's pressure is the mean of its four nodal
+ * pressures K (J_n - 1). The deviatoric part is the linear element's. Exact for homogeneous
+ * deformations like the linear element; about one extra pass over the elements per step. */
+typedef enum {
+    PTT_TLED_LINEAR = 0, /* the standard linear tetrahedron (default) */
+    PTT_TLED_ANP = 1     /* average nodal pressure tetrahedron */
+} ptt_tled_element;
+
 /* What to compile. Start from pt_tled_default_def(); arrays are borrowed during compile only. */
 typedef struct {
     pt_tled_material material;
+    ptt_tled_element element;
     double damping;      /* alpha of the mass-proportional damping, 1/s */
     double safety;       /* stable substep = safety * dt_bound, in (0, 1] */
     double target_dt;    /* s; when above the stable substep, density is scaled to reach it (0: off) */
@@ -72,7 +85,7 @@ typedef struct {
     int nsurface_loads;
 } pt_tled_def;
 
-/* Thesis material (K = 1 MPa, G = 66 kPa, rho = 1000 kg/m^3), no damping, safety 0.9,
+/* Thesis material (K = 1 MPa, G = 66 kPa, rho = 1000 kg/m^3), linear elements, no damping, safety 0.9,
  * no mass scaling, min_jacobian 0.01, parallel from 2048 elements, no boundary conditions. */
 pt_tled_def pt_tled_default_def(void);
 
@@ -80,6 +93,7 @@ typedef struct {
     int nnode;
     int nelem;
     pt_tled_material material;
+    ptt_tled_element element;
     double damping;      /* 1/s */
     double min_jacobian;
     int parallel_min_elems;
@@ -89,6 +103,7 @@ typedef struct {
      * minus their sum, so it is not stored. 1/m. */
     double *dhdx;
     double *vol;         /* nelem, reference volumes, m^3 */
+    double *nodal_vol;   /* nnode, reference volume of the quarter-elements around each node, m^3 */
     double *mass;        /* nnode, lumped masses rho V / 4 (times mass_scale), kg */
     double *inv_mass;    /* nnode, 1/kg */
     double wave_speed;   /* dilatational wave speed sqrt((K + 4G/3)/rho), m/s, unscaled */
@@ -126,6 +141,7 @@ typedef struct {
      * (a slot's three components share a cache line for the gather) */
     double *fe;
     double *f_int;  /* nnode x 3, internal nodal forces of the last evaluation, N */
+    double *p_node; /* nnode, nodal pressures of the average nodal pressure element, Pa */
     /* The last state known good, restored on rollback. */
     double *good_u, *good_u_prev; /* nnode x 3 */
     double good_h, good_time;
@@ -153,11 +169,13 @@ void pt_tled_scratch_free(pt_tled_scratch *w);
 int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w, double dt);
 
 /* Internal nodal forces f_int (nnode x 3, N) for displacements u (nnode x 3), using fe (12 nelem
- * doubles, laid out as pt_tled_scratch.fe) as work space. Returns the number of elements with
+ * doubles, laid out as pt_tled_scratch.fe) as work space (and f_int itself for the nodal
+ * pressures of the average nodal pressure element). Returns the number of elements with
  * J <= min_jacobian (or non-finite). OpenMP over elements, fixed-order gather. */
 int pt_tled_internal_forces(const pt_tled_model *m, const double *u, double *fe, double *f_int);
 
-/* Kinetic energy from the half-step velocity (u - u_prev)/h and strain energy at u, J. */
+/* Kinetic energy from the half-step velocity (u - u_prev)/h and strain energy at u, J (of the
+ * model's element formulation). */
 void pt_tled_energy(const pt_tled_model *m, const pt_tled_state *s, double *kinetic, double *strain);
 double pt_tled_strain_energy(const pt_tled_model *m, const double *u);
 
@@ -198,7 +216,9 @@ int pt_implicit_step(const pt_tled_model *m, pt_implicit *im, pt_tled_state *s, 
                      const pt_implicit_opts *opts, pt_implicit_report *rep, char *err, size_t errsz);
 
 /* Element tangent stiffness (12 x 12, row-major, dof 3a + i) at displacements u; the
- * derivative of the element nodal forces. Returns 0, or -1 when the element is inverted. */
+ * derivative of the linear element's nodal forces (whatever the model's formulation: the average
+ * nodal pressure element couples the elements around each node, and the implicit solver
+ * assembles that part itself). Returns 0, or -1 when the element is inverted. */
 int pt_tled_element_tangent(const pt_tled_model *m, int e, const double *u, double K[144]);
 
 #endif
