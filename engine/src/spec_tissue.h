@@ -2,6 +2,7 @@
  * "tissues" array holds objects like
  *   {"name": "pelvic_floor", "mesh": "assets/pf.msh"     (or "box" or "anatomy", below),
  *    "density_kg_m3": 1000, "bulk_pa": 1e6, "shear_pa": 66e3, "damping_per_s": 0,
+ *    "element": "linear" | "anp",                                the tetrahedron (below)
  *    "safety": 0.9, "target_dt_s": 0,
  *    "fix_plane": {"normal": [0, 1, 0], "offset_m": 0},          nodes with n . x <= offset
  *    "fix_surface": "bone.stl", "fix_distance_m": 0.002,        nodes near a bone surface
@@ -15,7 +16,10 @@
  *     generated around that pelvis in the pelvis frame (pt_anatomy_tissue; "vhf" is read from
  *     the anatomy directory, its 12k-triangle parts when decimated); the generator's attachment
  *     nodes are held fixed, besides any fix_plane and fix_surface nodes.
- * Without "contact_bodies" every moving body with a shape touches the tissue. */
+ * Without "contact_bodies" every moving body with a shape touches the tissue. "element" is
+ * "linear" (default, the standard tetrahedron) or "anp", the average nodal pressure tetrahedron
+ * (ptt_tled_element), which does not lock as the tissue nears incompressibility (bulk_pa many
+ * times shear_pa; the thesis's 1 MPa and 66 kPa are nu = 0.467). */
 #ifndef PARTUS_SPEC_TISSUE_H
 #define PARTUS_SPEC_TISSUE_H
 
@@ -39,6 +43,7 @@ typedef struct {
     int split;             /* 5 or 6 */
     pt_tled_material material;
     double damping;        /* 1/s */
+    ptt_tled_element element;
     double safety;
     double target_dt;      /* s, 0: no mass scaling */
     int has_fix_plane;

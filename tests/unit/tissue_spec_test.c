@@ -1,7 +1,9 @@
 /* The scenario's "tissues" section: every mistake is named by its JSON path, a tissue that
  * cannot be built is named at compile time, and its runtime parameters are range-checked. */
 #include "scene.h"
+#include "tissue_model.h"
 
+#include <math.h>
 #include <string.h>
 
 static int contains(const char *hay, const char *needle) { return strstr(hay, needle) != NULL; }
@@ -76,5 +78,44 @@ static void runtime_parameters_and_info(void)
     pt_model_free(m);
 }
 
+/* "element" picks the tetrahedron: a bad name is refused with the choices; "anp" compiles to
+ * the average nodal pressure element and steps in pt_step (a ball dropped on the tissue) with no
+ * rollback. */
+static void element_choice(void)
+{
+    CHECK(parse("{\"bodies\": [" BALL "], \"tissues\": [{\"name\": \"pf\", " BOX ", \"element\": \"quadratic\"}]}") ==
+          NULL);
+    CHECK_MSG(contains(err, "tissues[0].element: 'quadratic' is not an element; use linear"), "%s", err);
+    CHECK(parse("{\"bodies\": [" BALL "], \"tissues\": [{\"name\": \"pf\", " BOX ", \"element\": 2}]}") == NULL);
+    CHECK_MSG(contains(err, "tissues[0].element"), "%s", err);
+    const char *names[2] = {"linear", "anp"};
+    for (int k = 0; k < 2; k++) {
+        char json[1024];
+        snprintf(json, sizeof json,
+                 "{\"gravity\": true, \"bodies\": [" BALL "], \"tissues\": [{\"name\": \"pf\", " BOX
+                 ", \"element\": \"%s\", \"damping_per_s\": 60, \"fix_plane\": {\"normal\": [0, 1, 0], \"offset_m\": 0}}]}",
+                 names[k]);
+        pt_model *m = scene_compile(json);
+        if (!m) return;
+        CHECK_EQ_INT(m->tissues->tissue[0].tled.element, k ? PTT_TLED_ANP : PTT_TLED_LINEAR);
+        pt_data *d = pt_data_create(m);
+        pt_tissue_info ti;
+        pt_tissue_get(m, 0, &ti);
+        double sink = 0;
+        for (int s = 0; s < 300; s++) {
+            pt_step(m, d);
+            const double *u = pt_tissue_displacement(m, d, 0);
+            for (int n = 0; n < ti.nnode; n++) sink = fmax(sink, -u[3 * n + 1]);
+        }
+        pt_tissue_status st;
+        CHECK_EQ_INT(pt_tissue_status_get(m, d, 0, &st), PT_OK);
+        CHECK_EQ_INT(st.rollbacks, 0);
+        CHECK(st.substeps > 0);
+        CHECK_MSG(sink > 1e-4, "%s: the ball pressed the tissue down %g m", names[k], sink);
+        pt_data_free(d);
+        pt_model_free(m);
+    }
+}
+
 CHECK_MAIN("tissue_spec", CASE(section_errors_name_their_paths), CASE(build_errors_name_the_tissue),
-           CASE(runtime_parameters_and_info))
+           CASE(runtime_parameters_and_info), CASE(element_choice))
