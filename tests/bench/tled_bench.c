@@ -1,6 +1,8 @@
 /* TLED throughput on cube meshes of ~5k, 20k and 80k tetrahedra with 1 and 2 threads, the
- * kernel's arithmetic and memory traffic per element, the fraction of peak reached, and the
- * implicit static solve of the 20k cube. Prints "dotted.key value" lines. */
+ * kernel's arithmetic and memory traffic per element, the fraction of peak reached, the
+ * implicit static solve of the 20k cube, and the cost of the average nodal pressure element
+ * against the linear one on the 20k cube (measured alternately in this run). Prints
+ * "dotted.key value" lines. */
 #include "partus/tled.h"
 
 #include <math.h>
@@ -28,7 +30,7 @@ typedef struct {
 } rate;
 
 /* The thesis cube: base fixed, 491 N on the top face. */
-static int cube(int n, pt_tetmesh *mesh, pt_tled_model *m)
+static int cube(int n, ptt_tled_element element, pt_tetmesh *mesh, pt_tled_model *m)
 {
     char err[256];
     const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
@@ -42,6 +44,7 @@ static int cube(int n, pt_tetmesh *mesh, pt_tled_model *m)
     }
     pt_tled_def def = pt_tled_default_def();
     def.fixed = fixed, def.nfixed = nf, def.loads = loads, def.nloads = nl, def.damping = 25;
+    def.element = element;
     int rc = pt_tled_compile(mesh, &def, m, err, sizeof err);
     if (rc != 0) fprintf(stderr, "tled_bench: %s\n", err);
     free(fixed);
@@ -110,7 +113,7 @@ int main(int argc, char **argv)
     for (int c = 0; c < 3; c++) {
         pt_tetmesh mesh;
         pt_tled_model m;
-        if (cube(cells[c], &mesh, &m) != 0) return 1;
+        if (cube(cells[c], PTT_TLED_LINEAR, &mesh, &m) != 0) return 1;
         for (int t = 0; t < 2; t++) {
             ups[c][t] = throughput(&m, t + 1);
             printf("tled.elem_updates_per_s.%s.t%d %.0f\n", names[c], t + 1, ups[c][t].wall_rate);
@@ -118,6 +121,20 @@ int main(int argc, char **argv)
             if (t == 0) printf("tled.elem_updates_per_cpu_s.%s.t1 %.0f\n", names[c], ups[c][t].cpu_rate);
         }
         if (c == 1) {
+            /* Single-thread CPU-time rates, the two elements alternating so that both see the
+             * same machine; the best of each. */
+            pt_tetmesh mesh_anp;
+            pt_tled_model anp;
+            if (cube(cells[c], PTT_TLED_ANP, &mesh_anp, &anp) != 0) return 1;
+            double lin_rate = ups[c][0].cpu_rate, anp_rate = 0;
+            for (int rep = 0; rep < 2; rep++) {
+                anp_rate = fmax(anp_rate, throughput(&anp, 1).cpu_rate);
+                lin_rate = fmax(lin_rate, throughput(&m, 1).cpu_rate);
+            }
+            printf("tled.elem_updates_per_cpu_s.20k.anp.t1 %.0f\n", anp_rate);
+            printf("tled.anp_cost_ratio %.3f\n", lin_rate / anp_rate);
+            pt_tled_model_free(&anp);
+            pt_tetmesh_free(&mesh_anp);
             omp_set_num_threads(saved);
             char err[256];
             double t0 = now();
