@@ -13,7 +13,12 @@
  * Checks: the sphere ends at rest on the contact force alone (its weight to 0.5%); the
  * deflection grows with every refinement and stays below Hertz's, as a displacement model's
  * must. It does not yet converge at these sizes: the patch spans only a few nodes, and linear
- * tetrahedra lock at this Poisson ratio (0.47); the table shows how far it is. */
+ * tetrahedra lock at this Poisson ratio (0.47); the table shows how far it is. The average nodal
+ * pressure element removes the locking (contact_hertz_incompressible_test.c) but not the first
+ * cause: on these meshes with 11 to 20 cells (6,655 to 40,000 elements) its 10 kg deflection
+ * goes 4.33, 4.57, 4.19, 4.36 mm, up with even and down with odd cell counts (a node at the
+ * apex or not), against Hertz's 5.6 mm, so a converging table needs a mesh graded on the
+ * contact radius, as the Hertz block is. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
