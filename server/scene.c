@@ -85,10 +85,12 @@ char *pd_scene_json(unsigned session, const char *scenario, const pt_model *m, d
         const double *sz = m->body_size + 3 * i, *com = m->body_com + 3 * i;
         char url[96];
         int has_mesh = PD_BODY_DOC + i < PD_MAX_DOCS && pd_body_mesh_url(url, sizeof url, session, m, i);
-        json_array_append_new(bodies, json_pack("{s:s,s:s,s:[f,f,f],s:[f,f,f],s:b,s:f,s:o}", "name",
+        const double *sq = m->body_shape_quat + 4 * i;
+        json_array_append_new(bodies, json_pack("{s:s,s:s,s:[f,f,f],s:[f,f,f,f],s:[f,f,f],s:b,s:f,s:o}", "name",
                                                 m->body_name[i], "shape", shape_name(m->body_shape[i]), "size_m",
-                                                sz[0], sz[1], sz[2], "com_m", com[0], com[1], com[2], "fixed",
-                                                m->body_fixed[i], "mass_kg", m->body_mass[i], "mesh_url",
+                                                sz[0], sz[1], sz[2], "shape_quat", sq[0], sq[1], sq[2], sq[3],
+                                                "com_m", com[0], com[1], com[2], "fixed", m->body_fixed[i],
+                                                "mass_kg", m->body_mass[i], "mesh_url",
                                                 has_mesh ? json_string(url) : json_null()));
     }
     json_t *metrics = json_array();

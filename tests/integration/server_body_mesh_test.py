@@ -11,6 +11,7 @@ import sys
 import tempfile
 import urllib.error
 import json
+import math
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from server_harness import BUILD, Client, Daemon, run_cases, still_answers  # noqa: E402
@@ -63,5 +64,35 @@ async def bones_are_served_as_obj():
         await still_answers(d)
 
 
+def chord(size, q, n):
+    """Chord through the centre along unit n of the ellipsoid with semi-axes size turned by q."""
+    x, y, z, w = q
+    # rotate n into the shape frame by the conjugate of q
+    vx, vy, vz = n
+    tx, ty, tz = 2 * (-y * vz + z * vy), 2 * (-z * vx + x * vz), 2 * (-x * vy + y * vx)
+    lx = vx + w * tx + (-y * tz + z * ty)
+    ly = vy + w * ty + (-z * tx + x * tz)
+    lz = vz + w * tz + (-x * ty + y * tx)
+    return 2 / math.sqrt((lx / size[0]) ** 2 + (ly / size[1]) ** 2 + (lz / size[2]) ** 2)
+
+
+async def the_head_is_drawn_as_its_turned_ellipsoid():
+    """The scene gives the head's semi-axes with the turn of its axes, so a viewer draws the term
+    head's four diameters (BPD 9.4, OF 11.5, SOB 9.5 at 35 degrees, MV 13.5 cm at 120 degrees)."""
+    with Daemon(scenario="labour-lot.json") as d:
+        c = await Client.connect(d.url(role="viewer"))
+        await c.ok("subscribe", {"session": 1})
+        await c.wait_for(lambda: c.scene() is not None, what="scene")
+        bodies = {b["name"]: b for b in c.scene()["bodies"]}
+        head, trunk = bodies["head"], bodies["trunk"]
+        assert head["shape"] == "ellipsoid" and trunk["shape_quat"] == [0, 0, 0, 1], (head, trunk)
+        size, q = head["size_m"], head["shape_quat"]
+        sag = lambda deg: (0, math.sin(math.radians(deg)), math.cos(math.radians(deg)))
+        for n, want in (((1, 0, 0), 0.094), ((0, 0, 1), 0.115), (sag(35), 0.095), (sag(120), 0.135)):
+            got = chord(size, q, n)
+            assert abs(got - want) < 1e-6, (n, got, want)
+        await c.close()
+
+
 if __name__ == "__main__":
-    run_cases("server_body_mesh", [bones_are_served_as_obj])
+    run_cases("server_body_mesh", [bones_are_served_as_obj, the_head_is_drawn_as_its_turned_ellipsoid])

@@ -59,6 +59,9 @@ export function makeBody(desc, onError, onLoaded = () => {}) {
   if (desc.mesh_url) meshGeometry(desc.mesh_url).then((g) => { add(g.translate(-com[0], -com[1], -com[2])); onLoaded(); }, onError);
   else {
     const geom = shapeGeometry(desc.shape, desc.size_m || [0.05, 0.05, 0.05]);
+    // the shape's own axes in the body frame (the parametric head's tilted ellipsoid)
+    const q = desc.shape_quat;
+    if (geom && q) geom.applyQuaternion(new THREE.Quaternion(q[0], q[1], q[2], q[3]));
     if (geom) add(geom);
   }
   // A small axis triad shows orientation (the face is +z, the vertex +y).
