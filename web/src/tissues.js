@@ -89,10 +89,11 @@ export class Tissue {
     return max;
   }
 
-  // What is drawn, for scripts and tests: the largest displacement, the reddest vertex colour,
-  // the mean colour and a sum over the vertex positions.
+  // What is drawn, for scripts and tests: the surface's triangles, the largest displacement, the
+  // reddest vertex colour, the mean colour and a sum over the vertex positions.
   status() {
     const out = { id: this.id, name: this.name, nnode: this.nnode, loaded: !!this.rest, visible: this.group.visible, plain: this.plain,
+                  triangles: this.mesh ? this.mesh.geometry.index.count / 3 : 0,
                   updates: this.updates, maxDispMm: 1000 * this.maxDisp, maxRed: 0, meanColour: [0, 0, 0], positionSum: 0 };
     if (!this.rest) return out;
     const col = this.mesh.geometry.attributes.color.array, pos = this.mesh.geometry.attributes.position.array;
