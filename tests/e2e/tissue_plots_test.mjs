@@ -21,8 +21,12 @@ async function tissue_force_and_stretch_are_plotted_and_exported() {
     const title = await page.locator('.plot-tissueForce .u-title').textContent();
     check(title === 'Tissue force on the fetus (N)', `tissue force plot titled "${title}"`);
     check((await page.locator('.plot-stretch .u-title').textContent()).startsWith('Pelvic floor: largest stretch'), 'stretch plot title');
+    // The scene starts running on its own once loaded; pause it after that, so that only the
+    // step commands below advance it.
+    await waitFor(page, (x) => x.running, 'the scene never started running');
     await req(page, 'pause');
     await req(page, 'reset');
+    await waitFor(page, (x) => !x.running && x.simTime === 0, 'the scene did not stay paused at 0 after reset');
     // one frame, so one sample, per step command: 2.5 s at rest under the weight, then 2 s of load
     const plotted = async (t) => {
       const s = await waitFor(page, (x) => Math.abs(x.simTime - t) < 1e-9 && x.plotLast.tissueForce !== null && x.plotPoints.tissueForce >= x.samples, `plots never reached t = ${t} s`);
