@@ -1,10 +1,7 @@
-/* Tissue nodes held to a moving bone follow it. A fixed node belongs to the bone whose collision
+/* Tissue nodes on a moving bone are left free. A fixed node belongs to the bone whose collision
  * mesh is nearest, within the distance at which the anatomy holds a node to bone; nodes fixed
- * by a plane, or far from every mesh, stay where they are. */
+ * by a plane, or far from every mesh, stay held. */
 #include "tissue_attach.h"
-
-#include <stdio.h>
-#include <stdlib.h>
 
 #include "bvh.h"
 #include "contact_model.h"
@@ -43,59 +40,15 @@ static int nearest_moving_bone(const pt_model *m, const double x0[3], double rea
     return best < -1 ? -1 : best;
 }
 
-int tissue_attach_resolve(const pt_model *m, pt_tissue *t, char *err, size_t errsz)
+void tissue_attach_resolve(const pt_model *m, pt_tissue *t)
 {
-    const pt_tled_model *tl = &t->tled;
-    t->nattach = 0;
-    t->nattach_body = 0;
-    int *body = malloc(sizeof(int) * (size_t)tl->nnode);
-    if (!body) goto oom;
+    pt_tled_model *tl = &t->tled;
+    t->nfreed = 0;
     for (int n = 0; n < tl->nnode; n++) {
-        body[n] = tl->dmask[n] == 7 ? nearest_moving_bone(m, tl->x0 + 3 * n, PT_TISSUE_FIX_DISTANCE_M + ATTACH_SLACK_M) : -1;
-        if (body[n] >= 0) t->nattach++;
-    }
-    if (t->nattach == 0) {
-        free(body);
-        return 0;
-    }
-    t->attach_node = malloc(sizeof(int) * (size_t)t->nattach);
-    t->attach_k = malloc(sizeof(int) * (size_t)t->nattach);
-    t->attach_local = malloc(3 * sizeof(double) * (size_t)t->nattach);
-    if (!t->attach_node || !t->attach_k || !t->attach_local) goto oom;
-    int a = 0;
-    for (int n = 0; n < tl->nnode; n++) {
-        if (body[n] < 0) continue;
-        int k = 0;
-        while (k < t->nattach_body && t->attach_body[k] != body[n]) k++;
-        if (k == t->nattach_body) {
-            if (k == PT_TISSUE_MAX_BODY) {
-                snprintf(err, errsz, "tissue '%s': attached to more than %d moving bones", t->name, PT_TISSUE_MAX_BODY);
-                free(body);
-                return -1;
-            }
-            t->attach_body[t->nattach_body++] = body[n];
-        }
-        pt_vec3 com;
-        pt_quat q;
-        start_pose(m, body[n], &com, &q);
-        ptu_v3_store(t->attach_local + 3 * a, ptu_q_unrotate(q, ptu_v3_sub(ptu_v3_load(tl->x0 + 3 * n), com)));
-        t->attach_node[a] = n;
-        t->attach_k[a++] = k;
-    }
-    free(body);
-    return 0;
-oom:
-    free(body);
-    snprintf(err, errsz, "tissue '%s': out of memory", t->name);
-    return -1;
-}
-
-void tissue_attach_place(const pt_tissue *t, int k, pt_vec3 com, pt_quat q, double *dvalue)
-{
-    for (int a = 0; a < t->nattach; a++) {
-        if (t->attach_k[a] != k) continue;
-        int n = t->attach_node[a];
-        pt_vec3 x = ptu_v3_add(com, ptu_q_rotate(q, ptu_v3_load(t->attach_local + 3 * a)));
-        ptu_v3_store(dvalue + 3 * n, ptu_v3_sub(x, ptu_v3_load(t->tled.x0 + 3 * n)));
+        if (tl->dmask[n] != 7 || nearest_moving_bone(m, tl->x0 + 3 * n, PT_TISSUE_FIX_DISTANCE_M + ATTACH_SLACK_M) < 0)
+            continue;
+        tl->dmask[n] = 0;
+        tl->nconstrained--;
+        t->nfreed++;
     }
 }

@@ -55,7 +55,7 @@ int tissue_compile(const pt_model *m, const spec_tissue *s, int ntissue, pt_tiss
         if (resolve_bodies(m, &s[i], t, err, errsz) < 0 || tissue_build(&s[i], &t->mesh, &t->tled, err, errsz) < 0)
             goto fail;
         tm->ntissue++;
-        if (tissue_attach_resolve(m, t, err, errsz) < 0) goto fail;
+        tissue_attach_resolve(m, t);
         /* In a step each substep is its own advance, so each pays for starting a thread team;
          * below this size that costs more than the second thread saves. */
         if (t->tled.parallel_min_elems < TISSUE_PARALLEL_MIN_ELEMS) t->tled.parallel_min_elems = TISSUE_PARALLEL_MIN_ELEMS;
@@ -87,9 +87,6 @@ void tissue_model_free(pt_tissue_model *tm)
         pt_tled_model_free(&tm->tissue[i].tled);
         pt_tetmesh_free(&tm->tissue[i].mesh);
         pt_surfmesh_free(&tm->tissue[i].surface);
-        free(tm->tissue[i].attach_node);
-        free(tm->tissue[i].attach_k);
-        free(tm->tissue[i].attach_local);
     }
     free(tm->tissue);
     free(tm);

@@ -31,12 +31,7 @@ typedef struct {
     double wave_sq;           /* K + 4G/3 as compiled, Pa: the runtime step scales with it */
     double friction;          /* as compiled, the default of its runtime parameter */
     int param_adr;            /* first of PT_TISSUE_NPARAM slots in pt_data.param */
-    int nattach_body;         /* moving bones that fixed nodes are held to (tissue_attach.h) */
-    int attach_body[PT_TISSUE_MAX_BODY];
-    int nattach;              /* fixed nodes that follow a moving bone */
-    int *attach_node;         /* nattach node indices */
-    int *attach_k;            /* nattach, index into attach_body */
-    double *attach_local;     /* nattach x 3, the node in its bone's frame about the centre of mass, m */
+    int nfreed;               /* fixed nodes on a moving bone, left free (tissue_attach.h) */
 } pt_tissue;
 
 typedef struct pt_tissue_model {

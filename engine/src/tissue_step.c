@@ -1,6 +1,5 @@
 /* Soft tissues in the step: TLED substeps with projection contact against the moving bodies. */
 #include "tissue_step.h"
-#include "tissue_attach.h"
 #include "arena.h"
 #include "contact_tissue.h"
 #include "tissue_model.h"
@@ -85,18 +84,6 @@ static pt_tissue_body body_at(const pt_model *m, const pt_data *d, const pt_tiss
     tb.motion.vel = ptu_v3_load(&d->body_vel[3 * b]);
     tb.motion.angvel = ptu_v3_load(&d->body_angvel[3 * b]);
     return tb;
-}
-
-/* The nodes held to moving bones, placed where their bones are a fraction frac through the step. */
-static void follow_bones(const pt_model *m, const pt_data *d, const pt_tissue *t, const double *pose0, double frac,
-                         double *dvalue)
-{
-    for (int k = 0; k < t->nattach_body; k++) {
-        pt_vec3 com;
-        pt_quat q;
-        pose_at(m, d, t->attach_body[k], pose0, frac, &com, &q);
-        tissue_attach_place(t, k, com, q, dvalue);
-    }
 }
 
 /* Whether an element around node n has inverted (J <= min_jacobian) at displacements u. */
@@ -194,14 +181,7 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
         double *x = t->nbody ? arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode) : NULL;
         double *xp = t->nbody ? arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode) : NULL;
         int *moved = t->nbody ? arena_take(d, sizeof(int) * (size_t)tl.nnode) : NULL;
-        double *dvalue = NULL;
-        if (t->nattach) {
-            dvalue = arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode);
-            memcpy(dvalue, t->tled.dvalue, 3 * sizeof(double) * (size_t)tl.nnode);
-            tl.dvalue = dvalue;
-        }
         for (int k = 1; k <= nsub && !bad; k++) {
-            if (dvalue) follow_bones(m, d, t, pose0, (double)k / nsub, dvalue);
             bad = pt_tled_advance(&tl, &st, &w, hs) != 0;
             if (!bad && t->nbody && with_contact)
                 bad = project(m, d, t, &tl, d->param[t->param_adr + PT_TP_FRICTION], pose0, (double)k / nsub, hs,

@@ -1,6 +1,5 @@
-/* Tissue nodes held to a moving bone follow it: the fixed nodes that lie on a body's collision
- * mesh are carried rigidly by that body's pose, while nodes held next to a fixed body, or too far
- * from every mesh, stay where they are. */
+/* Tissue nodes that lie on a moving body's collision mesh are left free, while nodes held next to
+ * a fixed body, or too far from every mesh, stay held. */
 #include "scene.h"
 
 #include <math.h>
@@ -24,45 +23,38 @@ static const char *scenario(int plate_fixed, double gap_m)
     return json;
 }
 
-/* Largest distance between a held node and where the plate's pose carries it. */
-static double worst_follow_error(const pt_model *m, const pt_data *d, double gap_m, int *held)
+/* Largest displacement of a node of the block's bottom face. */
+static double bottom_moved(const pt_model *m, const pt_data *d)
 {
     pt_tissue_info ti;
     pt_tissue_get(m, 0, &ti);
     const double *u = pt_tissue_displacement(m, d, 0);
-    pt_quat q = ptu_q_load(&d->body_quat[0]);
-    pt_vec3 c = ptu_v3_load(&d->body_pos[0]);
-    double worst = 0;
-    *held = 0;
-    for (int n = 0; n < ti.nnode; n++) {
-        pt_vec3 x0 = ptu_v3_load(ti.x0 + 3 * n);
-        if (x0.y != 0) continue;
-        (*held)++;
-        pt_vec3 want = ptu_v3_add(c, ptu_q_rotate(q, ptu_v3_sub(x0, ptu_v3(0, -gap_m, 0))));
-        pt_vec3 got = ptu_v3_add(x0, ptu_v3_load(u + 3 * n));
-        worst = fmax(worst, ptu_v3_norm(ptu_v3_sub(got, want)));
-    }
-    return worst;
+    double moved = 0;
+    for (int n = 0; n < ti.nnode; n++)
+        if (ti.x0[3 * n + 1] == 0) moved = fmax(moved, ptu_v3_norm(ptu_v3_load(u + 3 * n)));
+    return moved;
 }
 
-static void held_nodes_follow_a_moving_bone(void)
+/* On a moving plate the 16 bottom nodes are free: nothing holds the block, so it stays where it
+ * is while the plate drifts 5 mm away under it. */
+static void nodes_on_a_moving_bone_are_free(void)
 {
     pt_model *m = scene_compile(scenario(0, 0.002));
     if (!m) return;
+    pt_tissue_info ti;
+    pt_tissue_get(m, 0, &ti);
+    CHECK_EQ_INT(ti.nfixed, 0);
     pt_data *d = pt_data_create(m);
     scene_run(m, d, 0.5);
-    int held;
-    double err = worst_follow_error(m, d, 0.002, &held);
-    CHECK_EQ_INT(held, 16);
-    CHECK_MSG(err < 1e-9, "held nodes are %.3g m from where the plate carries them", err);
-    /* the plate has moved 5 mm and turned 5 degrees, so following it is not standing still */
-    const double *u = pt_tissue_displacement(m, d, 0);
-    CHECK(fabs(u[1] + 0.005) < 0.002);
+    CHECK(fabs(d->body_pos[1] + 0.002 + 0.005) < 0.001);
+    double moved = bottom_moved(m, d);
+    CHECK_MSG(moved < 1e-9, "a free bottom node moved %.3g m", moved);
     CHECK_EQ_INT((int)d->warnings, 0);
     pt_data_free(d);
     pt_model_free(m);
 }
 
+/* Next to a fixed plate, or 2 cm from a moving one, the 16 bottom nodes stay held. */
 static void nodes_near_a_fixed_body_or_far_from_bone_stay(void)
 {
     double gaps[2] = {0.0, 0.02};
@@ -70,18 +62,16 @@ static void nodes_near_a_fixed_body_or_far_from_bone_stay(void)
     for (int k = 0; k < 2; k++) {
         pt_model *m = scene_compile(scenario(fixed[k], gaps[k]));
         if (!m) return;
-        pt_data *d = pt_data_create(m);
-        scene_run(m, d, 0.3);
         pt_tissue_info ti;
         pt_tissue_get(m, 0, &ti);
-        const double *u = pt_tissue_displacement(m, d, 0);
-        double moved = 0;
-        for (int n = 0; n < ti.nnode; n++)
-            if (ti.x0[3 * n + 1] == 0) moved = fmax(moved, ptu_v3_norm(ptu_v3_load(u + 3 * n)));
+        CHECK_EQ_INT(ti.nfixed, 16);
+        pt_data *d = pt_data_create(m);
+        scene_run(m, d, 0.3);
+        double moved = bottom_moved(m, d);
         CHECK_MSG(moved == 0, "case %d: a held node moved %.3g m", k, moved);
         pt_data_free(d);
         pt_model_free(m);
     }
 }
 
-CHECK_MAIN("tissue_attach", CASE(held_nodes_follow_a_moving_bone), CASE(nodes_near_a_fixed_body_or_far_from_bone_stay))
+CHECK_MAIN("tissue_attach", CASE(nodes_on_a_moving_bone_are_free), CASE(nodes_near_a_fixed_body_or_far_from_bone_stay))

@@ -1,4 +1,5 @@
-/* The default labour scene (assets/scenarios/labour-lot.json) over its first 40 s: the head
+/* The default labour scene (assets/scenarios/labour-lot.json) over its first 40 s, and the ROT
+ * scene until its head is born. The default scene over its first 40 s: the head
  * descends into the pelvis, engages and presses on the pelvic floor, which carries part of the
  * expulsion force and stretches; nothing is rolled back. And the mass scaling it uses to step
  * the levator ani at 0.2 ms is checked against a reference run at half that step (a quarter of
@@ -101,4 +102,42 @@ static void head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outco
     CHECK_EQ_INT(ref.warnings, 0);
 }
 
-CHECK_MAIN("labour_scene", CASE(head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outcome))
+/* The ROT scene as shipped, until its head is born (at 186 s): the head descends, engages, flexes
+ * and is born in order, with no step rolled back. The coarse levator's most stretched element
+ * peaks at 6.3 (3.3 is what MRI-based models give for the most stretched muscle, Lien et al.
+ * 2004); the bound of 8 guards against the failure this scene had while the sheet's coccygeal end
+ * was held to the coccyx: a stretch of 14, an inverted element and every step rolled back from
+ * 128 s. The head does not rotate: the thesis's internal rotation is still not reproduced. */
+static void rot_head_is_born_without_a_rollback(void)
+{
+    FILE *f = fopen("assets/scenarios/labour-rot.json", "rb");
+    CHECK(f != NULL);
+    if (!f) return;
+    static char json[1 << 16];
+    json[fread(json, 1, sizeof json - 1, f)] = 0;
+    fclose(f);
+    pt_model *m = scene_compile(json);
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    double stretch = 0;
+    long n = (long)(240 / m->dt + 0.5);
+    for (long i = 0; i < n && pt_event_time(m, d, PT_EV_HEAD_BORN) < 0; i++) {
+        pt_step(m, d);
+        if (i % 100 == 0) stretch = fmax(stretch, pt_tissue_max_stretch(m, d, 0, NULL));
+    }
+    double born = pt_event_time(m, d, PT_EV_HEAD_BORN);
+    printf("labour-rot: head born at %.1f s; largest levator stretch %.2f; %ld warnings\n", born, stretch,
+           (long)d->warnings);
+    CHECK(born > 0);
+    CHECK(pt_event_time(m, d, PT_EV_DESCENT) < pt_event_time(m, d, PT_EV_ENGAGEMENT));
+    CHECK(pt_event_time(m, d, PT_EV_ENGAGEMENT) < pt_event_time(m, d, PT_EV_FLEXION));
+    CHECK(pt_event_time(m, d, PT_EV_FLEXION) < born);
+    CHECK(pt_event_time(m, d, PT_EV_ARREST) < 0);
+    CHECK_EQ_INT((int)d->warnings, 0);
+    CHECK(stretch < 8.0);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
+CHECK_MAIN("labour_scene", CASE(head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outcome),
+           CASE(rot_head_is_born_without_a_rollback))
