@@ -178,6 +178,10 @@ pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
                     b->child_anchor, b->length, b->distance);
         m->bushing_release[k] = b->release_event;
         memcpy(bushing_p + k * PT_BUSHING_NPARAM, b->p, sizeof b->p);
+        /* at rest in the starting poses: the child anchor's frame is the parent's there */
+        int p = m->bushing_parent[k], c = m->bushing_child[k];
+        ptu_q_store(&m->bushing_child_quat[4 * k],
+                    ptu_q_mul(ptu_q_conj(ptu_q_load(&m->body_quat0[4 * c])), ptu_q_load(&m->body_quat0[4 * p])));
     }
 
     m->nfree = 0;

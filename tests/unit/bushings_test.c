@@ -1,7 +1,8 @@
-/* The scenario's bushings section: a mobile sacrum on the pelvis as in thesis Table 4.1, and a
- * bushing that lets go at an event. */
+/* The scenario's bushings section: a mobile sacrum on the pelvis as in thesis Table 4.1, a
+ * bushing that lets go at an event, and one at rest in its bodies' turned starting poses. */
 #include "scene.h"
 
+#include <math.h>
 #include <stdio.h>
 
 static const char *sacrum_json =
@@ -76,4 +77,41 @@ static void bushing_lets_go_at_its_event(void)
     CHECK_MSG(strstr(err, "bushings[0].name: 'neck' is taken"), "%s", err);
 }
 
-CHECK_MAIN("bushings", CASE(sacrum_opens_beyond_ten_degrees), CASE(bushing_lets_go_at_its_event))
+/* A bushing is at rest in the bodies' starting poses, however each is turned: a trunk set 40
+ * degrees about the vertical and 20 about x from the pelvis (as a fetal position places it) feels
+ * no torque from an upright spring until it moves, and one turned further by a load comes back. */
+static void bushing_rests_in_the_starting_poses(void)
+{
+    const double s20 = sin(10 * PT_DEG), c20 = cos(10 * PT_DEG), s40 = sin(20 * PT_DEG), c40 = cos(20 * PT_DEG);
+    /* q = q_y(40) q_x(20) */
+    double q[4] = {c40 * s20, s40 * c20, -s40 * s20, c40 * c20};
+    char json[2048];
+    snprintf(json, sizeof json,
+             "{\"time_step_s\": 0.002, \"gravity\": false, \"bodies\": ["
+             "{\"name\": \"pelvis\", \"mass_kg\": 1, \"fixed\": true, \"inertia_kg_m2\": [1, 1, 1]},"
+             "{\"name\": \"trunk\", \"mass_kg\": 2.5, \"rotational_damping_nms_per_deg\": 0.01, \"position_m\": [0, 0.2, 0],"
+             " \"orientation\": {\"quat_xyzw\": [%.17g, %.17g, %.17g, %.17g]},"
+             " \"shape\": {\"type\": \"ellipsoid\", \"size_m\": [0.06, 0.1, 0.045]}}],"
+             "\"bushings\": [{\"name\": \"upright\", \"parent\": \"pelvis\", \"child\": \"trunk\","
+             " \"k_flexion_nm_per_deg\": 0.2, \"k_extension_nm_per_deg\": 0.2, \"k_lateral_nm_per_deg\": 0.2,"
+             " \"k_compression_n_per_m\": 0, \"k_tension_n_per_m\": 0, \"k_shear_n_per_m\": 0}],"
+             "\"loads\": [{\"body\": \"trunk\", \"torque_nm\": [1, 0, 0], \"end_s\": 0.5}]}",
+             q[0], q[1], q[2], q[3]);
+    pt_model *m = scene_compile(json);
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    pt_step(m, d);
+    for (int a = 0; a < 3; a++) CHECK_NEAR(d->bushing_angle[a], 0, 1e-3 * PT_DEG);
+    /* the 1 N m load bends it by about 1 / 0.2 = 5 degrees; released, it returns to the start */
+    scene_run(m, d, 0.5);
+    CHECK(d->bushing_angle[0] > 2 * PT_DEG);
+    scene_run(m, d, 30);
+    for (int a = 0; a < 3; a++) CHECK_NEAR(d->bushing_angle[a], 0, 0.05 * PT_DEG);
+    for (int i = 0; i < 4; i++) CHECK_NEAR(fabs(d->body_quat[4 + i]), fabs(q[i]), 1e-3);
+    CHECK_EQ_INT(d->warnings, 0);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
+CHECK_MAIN("bushings", CASE(sacrum_opens_beyond_ten_degrees), CASE(bushing_lets_go_at_its_event),
+           CASE(bushing_rests_in_the_starting_poses))
