@@ -174,7 +174,8 @@ void labour_update(const pt_model *m, pt_data *d)
         if (turned >= 15) happen(d, PT_EV_RESTITUTION);
         if (turned >= 45) happen(d, PT_EV_EXTERNAL_ROTATION);
     }
-    if (tc[1] < m->outlet_y) happen(d, PT_EV_EXPULSION);
+    /* delivered: the trunk past the outlet after the head, not round the outside of the pelvis */
+    if (has(d, PT_EV_HEAD_BORN) && tc[1] < m->outlet_y) happen(d, PT_EV_EXPULSION);
 
     /* arrest: no 2 mm of descent for stall_s, before delivery */
     if (lead.y <= tr[TR_PROGRESS_Y] - 0.002) {

@@ -166,6 +166,21 @@ static void cardinal_movements_in_order(void)
     pt_model_free(m);
 }
 
+/* A trunk that drops below the outlet while the head is still above it (round the outside of the
+ * pelvis, where no wall holds it) is not a delivery. */
+static void expulsion_needs_the_head_born(void)
+{
+    pt_model *m = kinematic("LOT", "");
+    if (!m) return;
+    const waypoint w[] = {{0.10, 0, 0, 0}, {0.02, 0, 0, 0}, {0.02, 0, 0, -0.5}};
+    pt_data *d = play(m, w, 3, 1);
+    CHECK(d->body_pos[3 * m->trunk_body + 1] < m->outlet_y);
+    CHECK(pt_event_time(m, d, PT_EV_HEAD_BORN) < 0);
+    CHECK(pt_event_time(m, d, PT_EV_EXPULSION) < 0);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
 static void arrests_say_why(void)
 {
     struct { const char *pos; double rot_end; int born; int reason; } cases[] = {
@@ -206,4 +221,5 @@ static void labour_errors_are_named(void)
 }
 
 CHECK_MAIN("labour", CASE(expulsion_profile), CASE(fetal_positions_set_the_initial_rotation),
-           CASE(cardinal_movements_in_order), CASE(arrests_say_why), CASE(labour_errors_are_named))
+           CASE(cardinal_movements_in_order), CASE(expulsion_needs_the_head_born), CASE(arrests_say_why),
+           CASE(labour_errors_are_named))

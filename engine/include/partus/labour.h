@@ -15,7 +15,7 @@ enum ptt_event {
     PT_EV_HEAD_BORN,        /* the whole head is past the outlet plane */
     PT_EV_RESTITUTION,      /* the born head turns 15 degrees */
     PT_EV_EXTERNAL_ROTATION,/* the born head has turned 45 degrees */
-    PT_EV_EXPULSION,        /* the trunk is past the outlet plane: delivered */
+    PT_EV_EXPULSION,        /* after the head, the trunk is past the outlet plane: delivered */
     PT_EV_ARREST,           /* no descent for labour.stall_s; see pt_arrest_reason */
     PT_NEVENT
 };
