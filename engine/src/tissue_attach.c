@@ -43,12 +43,10 @@ static int nearest_moving_bone(const pt_model *m, const double x0[3], double rea
 void tissue_attach_resolve(const pt_model *m, pt_tissue *t)
 {
     pt_tled_model *tl = &t->tled;
-    t->nfreed = 0;
     for (int n = 0; n < tl->nnode; n++) {
         if (tl->dmask[n] != 7 || nearest_moving_bone(m, tl->x0 + 3 * n, PT_TISSUE_FIX_DISTANCE_M + ATTACH_SLACK_M) < 0)
             continue;
         tl->dmask[n] = 0;
         tl->nconstrained--;
-        t->nfreed++;
     }
 }

@@ -31,7 +31,6 @@ typedef struct {
     double wave_sq;           /* K + 4G/3 as compiled, Pa: the runtime step scales with it */
     double friction;          /* as compiled, the default of its runtime parameter */
     int param_adr;            /* first of PT_TISSUE_NPARAM slots in pt_data.param */
-    int nfreed;               /* fixed nodes on a moving bone, left free (tissue_attach.h) */
 } pt_tissue;
 
 typedef struct pt_tissue_model {
