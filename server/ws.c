@@ -134,6 +134,17 @@ static char *scene_event(pd_session *s)
     return ptp_event("scene", s->id, s->net_time, scene ? scene : json_object());
 }
 
+/* A frame held back for the subscriber's rate is older than any frame offered after it, and may be
+ * of another session or field set than a new subscription: it must not go out when its timer
+ * fires after either. */
+static void drop_deferred(pd_conn *c)
+{
+    if (!c->deferred) return;
+    pd_frame_unref(c->deferred);
+    c->deferred = NULL;
+    lws_set_timer_usecs(c->wsi, LWS_SET_TIMER_USEC_CANCEL);
+}
+
 void pd_conn_subscribe(pd_conn *c, pd_session *s, int fields, double rate_hz)
 {
     if (c->session != s->id) {
@@ -146,6 +157,7 @@ void pd_conn_subscribe(pd_conn *c, pd_session *s, int fields, double rate_hz)
     c->rate_hz = rate_hz;
     c->last_frame_t = 0;
     c->key_seq = 0; /* frames of another session or field set hold no keyframe of these */
+    drop_deferred(c); /* nor is a frame held for the old subscription one of them */
     if (s->net_scene) {
         c->scene_version = s->net_scene_version;
         pd_conn_send_text(c, scene_event(s));
@@ -292,6 +304,7 @@ static void service_session(pd_session *s)
             lws_set_timer_usecs(c->wsi, (lws_usec_t)(wait * 1e6) + 1);
             continue;
         }
+        drop_deferred(c);
         c->last_frame_t = now;
         offer_frame(c, s, frame_for(s, c->fields));
         if (c->view_after_scene) {

@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Streaming: late joiners get the scene then the latest keyframe; reconnecting resumes the
 stream of the same running session; frames are encoded once and shared; subscriptions choose
-fields and rate; a client that stops reading is dropped and does not change the sim's
+fields and rate, and a frame held back for a subscriber's rate never goes out after a newer
+one, so a paused scene ends on its state, nor after a
+subscription to another session; a client that stops reading is dropped and does not change the sim's
 real-time factor by more than 5 %."""
 import asyncio
 import base64
@@ -92,6 +94,49 @@ async def fields_and_rate():
         await c.close()
 
 
+async def held_frames_never_follow_newer_ones():
+    # At 2 Hz against 30 Hz published, the newest frame is nearly always held back for its time;
+    # subscribing again sends the newest frame at once, and the held one must not follow it.
+    with Daemon() as d:
+        c = await Client.connect(d.url(role="instructor"))
+        await c.ok("subscribe", {"rate_hz": 2})
+        await c.wait_frames(2)
+        for _ in range(4):
+            await asyncio.sleep(0.2)
+            await c.ok("subscribe", {"rate_hz": 2})
+        await c.wait_frames(3)
+        seqs = [f["seq"] for f in c.frames]
+        assert all(b > a for a, b in zip(seqs, seqs[1:])), f"frame numbers not rising: {seqs}"
+        # a paused scene ends on the frame of its state, whatever was held when it paused
+        for k in range(4):
+            await c.ok("pause")
+            await c.ok("reset")
+            await asyncio.sleep(0.6)
+            last = c.frames[-1]["time"]
+            assert last == 0, f"round {k}: paused at 0 after reset, but the last frame is at {last} s"
+            await c.ok("resume")
+            await asyncio.sleep(0.3 + 0.1 * k)
+        await c.close()
+
+
+async def a_held_frame_stays_with_its_session():
+    # At 1 Hz, frames of session 1 are held back for up to 0.9 s; subscribing to another session
+    # in that time must not bring the held one after the new session's frames.
+    with Daemon() as d:
+        c = await Client.connect(d.url(role="instructor"))
+        s2 = (await c.ok("load_scenario", {"scenario": "neck-bench.json"}))["session"]
+        for _ in range(3):
+            await c.ok("subscribe", {"session": 1, "rate_hz": 1})
+            await c.wait_frames(2, timeout=5)
+            await c.ok("subscribe", {"session": s2, "rate_hz": 1})
+            await c.wait_for(lambda: c.frames[-1]["session"] == s2, 5, "a frame of the new session")
+            first = len(c.frames) - 1
+            await asyncio.sleep(1.2)
+            strays = [f["seq"] for f in c.frames[first:] if f["session"] != s2]
+            assert not strays, f"frames {strays} of session 1 arrived after subscribing to session {s2}"
+        await c.close()
+
+
 def stalled_viewer(port, token):
     """A WebSocket client that subscribes and then never reads (tiny receive buffer)."""
     s = socket.socket()
@@ -144,4 +189,6 @@ async def stalled_client_does_not_slow_the_sim():
 
 
 run_cases("server_stream", [late_joiner_gets_scene_then_keyframe, reconnect_continues_the_session,
-                            frames_encoded_once_and_shared, fields_and_rate, stalled_client_does_not_slow_the_sim])
+                            frames_encoded_once_and_shared, fields_and_rate, held_frames_never_follow_newer_ones,
+                            a_held_frame_stays_with_its_session,
+                            stalled_client_does_not_slow_the_sim])
