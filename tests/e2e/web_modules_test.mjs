@@ -1,12 +1,14 @@
 #!/usr/bin/env node
 // The viewer's pure modules in node against the definitions they implement: the rotation
 // convention of DESIGN.md (0 = LOT, 90 = OA, 180 = ROT, -90 = OP), the colour scale's ends,
-// metric lookup by name, the series' reset and CSV, and matching events to cardinal movements.
+// metric lookup by name, the series' reset and CSV, matching events to cardinal movements, and
+// which rungs of the quality policy slow frames take when the cause is the page or the link.
 import { positionName, stationWords, resolveQuantities } from '../../web/src/quantities.js';
 import { colourAt } from '../../web/src/colormap.js';
 import { Series } from '../../web/src/series.js';
 import { movementOf } from '../../web/src/cardinal.js';
 import { Tissue } from '../../web/src/tissues.js';
+import { QualityPolicy } from '../../web/src/quality.js';
 
 let failed = 0;
 function test(name, fn) {
@@ -100,6 +102,26 @@ test('tissue_draws_what_arrived_before_its_mesh', () => {
   let refused = '';
   try { new Tissue({ id: 1, nnode: 5 }).setMesh(TETRA, 'tetrahedron'); } catch (e) { refused = e.message; }
   if (!/4 nodes, the scene says 5/.test(refused)) throw new Error(`a mesh with the wrong node count: "${refused}"`);
+});
+
+// One second per update, 30 frames/s offered, frames arriving at 6/s, drawing within budget:
+// with the page's timer on time the link is slow; with it 300 ms late the page is.
+function degrade(lagMs) {
+  const did = [];
+  const q = new QualityPolicy({ setPixelRatio: (r) => did.push(`ratio ${r}`), setSurfaceOnly: () => did.push('plain'),
+                                limitRate: (hz) => did.push(`rate ${hz}`) });
+  let ratio = 1;
+  for (let t = 0; t < 12; t++) {
+    q.update({ now: t * 1000, drawMs: 8, lagMs, fps: 6, frameHz: 6, offeredHz: 30, running: true, pixelRatio: ratio });
+    const r = did.findLast((x) => x.startsWith('ratio'));
+    if (r) ratio = Number(r.split(' ')[1]);
+  }
+  return did;
+}
+
+test('slow_frames_from_a_busy_page_lower_its_drawing_first', () => {
+  eq(degrade(2), ['rate 6'], 'a page on time, frames arriving slowly');
+  eq(degrade(300), ['ratio 0.5', 'plain', 'rate 6'], 'a page whose timer is late');
 });
 
 process.exit(failed ? 1 : 0);

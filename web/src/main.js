@@ -11,9 +11,10 @@ import { Timeline } from './timeline.js';
 import { Panel } from './panel.js';
 import { movementOf } from './cardinal.js';
 import { resolveQuantities, positionName, stationWords, metricIndex, LABOUR_SIGNS } from './quantities.js';
-import { QualityPolicy, SLOW_FRAMES_HZ, SETTLE_MS } from './quality.js';
+import { QualityPolicy, SLOW_FRAMES_HZ, SETTLE_MS, LAG_BUDGET_MS } from './quality.js';
 
 const PLOT_INTERVAL_MS = 200;
+const LAG_PROBE_MS = 100;
 const VIEW_SEND_MS = 100; // an instructor's camera goes out at most ten times a second
 
 const $ = (id) => document.getElementById(id);
@@ -293,13 +294,29 @@ const quality = new QualityPolicy({
   setSurfaceOnly: () => view.setSurfaceOnly(true),
   limitRate: (hz) => conn.request('subscribe', { session: state.session, rate_hz: hz }).catch(notify),
 });
+// How late a timer of this page fires, summed over the second: a main thread kept busy by
+// anything (decoding, plots, drawing) delays it, a slow link does not.
+let lagTotal = 0, lagCount = 0, lagDue = performance.now() + LAG_PROBE_MS;
+function probeLag() {
+  const now = performance.now();
+  lagTotal += Math.max(0, now - lagDue);
+  lagCount++;
+  lagDue = now + LAG_PROBE_MS;
+  setTimeout(probeLag, LAG_PROBE_MS);
+}
+setTimeout(probeLag, LAG_PROBE_MS);
+
 function adaptQuality(now) {
   const settled = now - view.changedAt > SETTLE_MS;
-  quality.update({ now, drawMs: settled ? state.drawMs : null, fps: state.fps, frameHz: state.frameHz, running: state.running,
-                   offeredHz: state.scene?.frame_rate_hz || 0, pixelRatio: view.pixelRatio });
+  const lagMs = lagCount ? lagTotal / lagCount : 0;
+  lagTotal = 0; lagCount = 0;
+  quality.update({ now, drawMs: settled ? state.drawMs : null, lagMs, fps: state.fps, frameHz: state.frameHz,
+                   running: state.running, offeredHz: state.scene?.frame_rate_hz || 0, pixelRatio: view.pixelRatio });
   const slow = state.running && state.frameHz > 0 && state.frameHz < SLOW_FRAMES_HZ;
+  const late = quality.lagMs > LAG_BUDGET_MS;
   state.lowDetail = view.pixelRatio < Math.min(2, window.devicePixelRatio || 1);
-  $('quality').textContent = [slow ? `slow link: ${state.frameHz.toFixed(1)} frames/s` : '',
+  $('quality').textContent = [late ? `busy page: timers ${quality.lagMs.toFixed(0)} ms late` : '',
+    slow && !late ? `slow link: ${state.frameHz.toFixed(1)} frames/s` : '',
     state.lowDetail ? 'reduced resolution' : '', quality.surfaceOnly ? 'tissues as plain surfaces' : '',
     quality.rateHz ? `frames limited to ${quality.rateHz}/s` : ''].filter(Boolean).join(', ');
 }
