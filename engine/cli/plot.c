@@ -64,8 +64,7 @@ static void range(const double *const *cols, int ncol, size_t n, double *lo, dou
     *hi += pad;
 }
 
-/* A round step for about n ticks over span. */
-static double tick_step(double span, int n)
+double plot_tick_step(double span, int n)
 {
     double raw = span / n, mag = pow(10, floor(log10(raw)));
     double f = raw / mag;
@@ -75,12 +74,12 @@ static double tick_step(double span, int n)
 static void axes(FILE *f, const panel *p, const char *ylabel)
 {
     fprintf(f, "<rect x='%.1f' y='%.1f' width='%.1f' height='%.1f' fill='none' stroke='#444'/>\n", p->x0, p->y0, p->w, p->h);
-    double st = tick_step(p->hi - p->lo, 6);
+    double st = plot_tick_step(p->hi - p->lo, 6);
     for (double v = ceil(p->lo / st) * st; v <= p->hi; v += st) {
         fprintf(f, "<line x1='%.1f' x2='%.1f' y1='%.1f' y2='%.1f' stroke='#ddd'/>\n", p->x0, p->x0 + p->w, py(p, v), py(p, v));
         fprintf(f, "<text x='%.1f' y='%.1f' text-anchor='end' font-size='11'>%g</text>\n", p->x0 - 4, py(p, v) + 4, v);
     }
-    double tt = tick_step(p->t1 > 0 ? p->t1 : 1, 8);
+    double tt = plot_tick_step(p->t1 > 0 ? p->t1 : 1, 8);
     for (double t = 0; t <= p->t1 + 1e-9; t += tt)
         fprintf(f, "<text x='%.1f' y='%.1f' text-anchor='middle' font-size='11'>%g</text>\n", px(p, t), p->y0 + p->h + 14, t);
     fprintf(f, "<text x='%.1f' y='%.1f' font-size='12' transform='rotate(-90 %.1f %.1f)' text-anchor='middle'>%s</text>\n",

@@ -20,4 +20,7 @@ void plot_free(plot_series *s);
 int plot_write_svg(const char *path, const char *title, const plot_series *s, const double *event_t,
                    const char *const *event_name, int nevent);
 
+/* A round step (1, 2 or 5 times a power of ten) for about n ticks over span. */
+double plot_tick_step(double span, int n);
+
 #endif

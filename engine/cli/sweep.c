@@ -6,12 +6,14 @@
  *   partus sweep SPEC.json --collect     merge the finished cases into results.csv/.json
  *
  * A key starting with "/" is a JSON pointer into the scenario (a structural change, e.g.
- * "/neck/length_m"); any other key is a runtime parameter path ("neck.k_flexion_nm_per_deg"). */
+ * "/neck/length_m"); any other key is a runtime parameter path ("neck.k_flexion_nm_per_deg").
+ * An optional "search" finds, per case, the smallest value of one runtime parameter for which an
+ * event happens (sweep.h); the results then include it, and results.svg plots it. */
 #include "cli.h"
+#include "sweep.h"
 #include "partus/partus.h"
 
 #include <errno.h>
-#include <jansson.h>
 #include <libgen.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,17 +22,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#define MAX_KEYS 16
-
-typedef struct {
-    char scenario[1024];    /* resolved path */
-    char out[1024];
-    double duration;
-    int nkeys;
-    char key[MAX_KEYS][96];
-    int ncases;
-    json_t *cases;          /* array of objects key -> number */
-} sweep;
+#define MAX_KEYS SWEEP_MAX_KEYS
 
 static int fail(const char *spec, const char *what)
 {
@@ -59,6 +51,41 @@ static json_t *expand_grid(json_t *grid, sweep *s)
         if (s->nkeys < MAX_KEYS) snprintf(s->key[s->nkeys++], sizeof s->key[0], "%s", key);
     }
     return cases;
+}
+
+static int load_search(const char *path, json_t *o, sweep_search *q)
+{
+    static const char *const keys[] = {"param", "from", "to", "resolution", "until", NULL};
+    const char *key;
+    json_t *v;
+    if (!json_is_object(o)) return fail(path, "search: expected an object with param, from, to, resolution and until");
+    json_object_foreach(o, key, v) {
+        int known = 0;
+        for (const char *const *k = keys; *k; k++) known |= strcmp(*k, key) == 0;
+        if (!known) {
+            char msg[160];
+            snprintf(msg, sizeof msg, "search.%s: unknown field; known: param, from, to, resolution, until", key);
+            return fail(path, msg);
+        }
+    }
+    json_t *param = json_object_get(o, "param"), *until = json_object_get(o, "until");
+    json_t *from = json_object_get(o, "from"), *to = json_object_get(o, "to"), *res = json_object_get(o, "resolution");
+    if (!json_is_string(param) || json_string_value(param)[0] == '/' || strlen(json_string_value(param)) >= sizeof q->param)
+        return fail(path, "search.param: expected a runtime parameter path, e.g. expulsion.peak_max_n");
+    if (!json_is_number(from) || !json_is_number(to) || !(json_number_value(from) < json_number_value(to)))
+        return fail(path, "search.from, search.to: expected numbers with from below to");
+    if (!json_is_number(res) || !(json_number_value(res) > 0))
+        return fail(path, "search.resolution: expected a number above 0 (the width the bracket is halved down to)");
+    q->event = -1;
+    for (int e = 0; json_is_string(until) && e < PT_NEVENT; e++)
+        if (strcmp(json_string_value(until), pt_event_name(e)) == 0) q->event = e;
+    if (q->event < 0) return fail(path, "search.until: expected an event name, e.g. \"head born\"");
+    snprintf(q->param, sizeof q->param, "%s", json_string_value(param));
+    q->from = json_number_value(from);
+    q->to = json_number_value(to);
+    q->resolution = json_number_value(res);
+    q->on = 1;
+    return 0;
 }
 
 static int load_sweep(const char *path, sweep *s)
@@ -118,6 +145,7 @@ static int load_sweep(const char *path, sweep *s)
         }
         s->cases = json_incref(list);
     }
+    if (json_object_get(j, "search") && load_search(path, json_object_get(j, "search"), &s->search) < 0) goto done;
     s->ncases = (int)json_array_size(s->cases);
     if (s->ncases > 100000) { fail(path, "more than 100000 cases"); goto done; }
     rc = 0;
@@ -126,96 +154,16 @@ done:
     return rc;
 }
 
-/* Sets the value at a JSON pointer ("/neck/length_m") in doc; -1 if a parent is missing. */
-static int set_pointer(json_t *doc, const char *ptr, json_t *value)
-{
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", ptr + 1);
-    json_t *at = doc;
-    char *tok = buf, *slash;
-    while ((slash = strchr(tok, '/'))) {
-        *slash = 0;
-        at = json_is_array(at) ? json_array_get(at, (size_t)strtoul(tok, NULL, 10)) : json_object_get(at, tok);
-        if (!at) return -1;
-        tok = slash + 1;
-    }
-    if (json_is_array(at)) return json_array_set(at, (size_t)strtoul(tok, NULL, 10), value);
-    return json_is_object(at) ? json_object_set(at, tok, value) : -1;
-}
-
-static int write_result(const char *path, json_t *result)
-{
-    char tmp[1200];
-    snprintf(tmp, sizeof tmp, "%s.partial", path);
-    if (json_dump_file(result, tmp, JSON_INDENT(1) | JSON_SORT_KEYS) != 0) return -1;
-    return rename(tmp, path);
-}
-
-static int run_case(const sweep *s, int index)
-{
-    json_t *c = json_array_get(s->cases, (size_t)index);
-    json_error_t je;
-    json_t *doc = json_load_file(s->scenario, 0, &je);
-    if (!doc) {
-        fprintf(stderr, "partus sweep: %s: %s\n", s->scenario, je.text);
-        return -1;
-    }
-    const char *key;
-    json_t *v;
-    json_object_foreach(c, key, v) if (key[0] == '/' && set_pointer(doc, key, v) != 0) {
-        fprintf(stderr, "partus sweep: case %d: %s does not point into the scenario\n", index, key);
-        json_decref(doc);
-        return -1;
-    }
-    char *text = json_dumps(doc, 0);
-    json_decref(doc);
-    char err[8192];
-    /* the patched text resolves its presets against the original scenario's data directory */
-    char dir[1024], data[1100];
-    snprintf(dir, sizeof dir, "%s", s->scenario);
-    snprintf(data, sizeof data, "%s/../data", dirname(dir));
-    if (!getenv("PARTUS_DATA_DIR")) setenv("PARTUS_DATA_DIR", data, 1);
-    pt_spec *spec = pt_spec_parse(text, strlen(text), err, sizeof err);
-    free(text);
-    pt_model *m = spec ? pt_compile(spec, err, sizeof err) : NULL;
-    if (!m) {
-        fprintf(stderr, "partus sweep: case %d: invalid scenario:\n%s\n", index, err);
-        pt_spec_free(spec);
-        return -1;
-    }
-    double duration = s->duration > 0 ? s->duration : pt_spec_duration(spec);
-    pt_spec_free(spec);
-    pt_data *d = pt_data_create(m);
-    int rc = -1;
-    json_object_foreach(c, key, v) if (key[0] != '/' &&
-                                       pt_param_set(m, d, key, json_number_value(v), err, sizeof err) != PT_OK) {
-        fprintf(stderr, "partus sweep: case %d: %s\n", index, err);
-        goto done;
-    }
-    long long n = (long long)(duration / m->dt + 0.5);
-    for (long long i = 0; i < n; i++) pt_step(m, d);
-    pt_metrics_t x;
-    pt_metrics(m, d, &x);
-    json_t *r = json_pack("{s:i, s:O, s:f, s:I, s:s, s:f, s:f, s:f, s:f}", "index", index, "params", c,
-                          "simulated_s", d->time, "warnings", (json_int_t)d->warnings, "state_hash", "",
-                          "neck_flexion_deg", x.neck_flexion / PT_DEG, "neck_axial_rotation_deg", x.neck_axial / PT_DEG,
-                          "neck_lateral_bending_deg", x.neck_lateral / PT_DEG, "kinetic_energy_j", x.kinetic_energy);
-    char hash[17];
-    snprintf(hash, sizeof hash, "%016llx", (unsigned long long)pt_state_hash(m, d));
-    json_object_set_new(r, "state_hash", json_string(hash));
-    char path[1100];
-    snprintf(path, sizeof path, "%s/case-%06d.json", s->out, index);
-    rc = write_result(path, r);
-    if (rc != 0) fprintf(stderr, "partus sweep: cannot write %s: %s\n", path, strerror(errno));
-    json_decref(r);
-done:
-    pt_data_free(d);
-    pt_model_free(m);
-    return rc;
-}
-
 static const char *outputs[] = {"neck_flexion_deg", "neck_axial_rotation_deg", "neck_lateral_bending_deg",
                                 "kinetic_energy_j", "warnings"};
+
+/* A number, or nothing when the result lacks it (a scene without labour, a search that found
+ * no minimum). */
+static void put_number(FILE *f, json_t *v)
+{
+    if (json_is_number(v)) fprintf(f, ",%.10g", json_number_value(v));
+    else fprintf(f, ",");
+}
 
 static int collect(const sweep *s)
 {
@@ -242,7 +190,9 @@ static int collect(const sweep *s)
     fprintf(f, "index");
     for (int k = 0; k < s->nkeys; k++) fprintf(f, ",%s", s->key[k]);
     for (size_t o = 0; o < sizeof outputs / sizeof outputs[0]; o++) fprintf(f, ",%s", outputs[o]);
-    fprintf(f, ",state_hash\n");
+    fprintf(f, ",state_hash,station_cm,rotation_deg,head_born_s,arrest");
+    if (s->search.on) fprintf(f, ",min_%s,not_reached_at,search_runs", s->search.param);
+    fprintf(f, "\n");
     size_t i;
     json_t *r;
     json_array_foreach(all, i, r) {
@@ -254,13 +204,34 @@ static int collect(const sweep *s)
         }
         for (size_t o = 0; o < sizeof outputs / sizeof outputs[0]; o++)
             fprintf(f, ",%.10g", json_number_value(json_object_get(r, outputs[o])));
-        fprintf(f, ",%s\n", json_string_value(json_object_get(r, "state_hash")));
+        fprintf(f, ",%s", json_string_value(json_object_get(r, "state_hash")));
+        put_number(f, json_object_get(r, "station_cm"));
+        put_number(f, json_object_get(r, "rotation_deg"));
+        put_number(f, json_object_get(json_object_get(r, "events"), pt_event_name(PT_EV_HEAD_BORN)));
+        json_t *arrest = json_object_get(r, "arrest");
+        fprintf(f, ",%s", json_is_string(arrest) ? json_string_value(arrest) : "");
+        if (s->search.on) {
+            json_t *q = json_object_get(r, "search");
+            put_number(f, json_object_get(q, "min"));
+            put_number(f, json_object_get(q, "below"));
+            put_number(f, json_object_get(q, "runs"));
+        }
+        fprintf(f, "\n");
     }
     fclose(f);
+    char svg[1100] = "";
+    if (s->search.on) {
+        snprintf(svg, sizeof svg, "%s/results.svg", s->out);
+        if (sweep_plot_search(svg, s, all) != 0) {
+            fprintf(stderr, "partus sweep: cannot write %s: %s\n", svg, strerror(errno));
+            svg[0] = 0;
+        }
+    }
     json_t *doc = json_pack("{s:s, s:i, s:i, s:o}", "scenario", s->scenario, "cases", s->ncases, "missing", missing, "results", all);
     json_dump_file(doc, js, JSON_INDENT(1));
     json_decref(doc);
     printf("%d of %d cases collected\n  %s\n  %s\n", s->ncases - missing, s->ncases, csv, js);
+    if (svg[0]) printf("  %s\n", svg);
     return missing ? 1 : 0;
 }
 
@@ -270,7 +241,7 @@ static int run_pool(const sweep *s, int jobs)
     while (next < s->ncases || running > 0) {
         while (running < jobs && next < s->ncases) {
             pid_t pid = fork();
-            if (pid == 0) _exit(run_case(s, next) == 0 ? 0 : 1);
+            if (pid == 0) _exit(sweep_run_case(s, next) == 0 ? 0 : 1);
             if (pid < 0) return fail(s->out, "cannot start a worker process");
             next++;
             running++;
@@ -313,7 +284,7 @@ int cli_sweep(int argc, char **argv)
             fprintf(stderr, "partus sweep: --index %d but the sweep has %d cases (0 to %d)\n", index, s.ncases, s.ncases - 1);
             rc = 2;
         } else {
-            rc = run_case(&s, index) == 0 ? 0 : 1;
+            rc = sweep_run_case(&s, index) == 0 ? 0 : 1;
         }
     } else {
         if (!only_collect) {
