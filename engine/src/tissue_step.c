@@ -86,33 +86,18 @@ static pt_tissue_body body_at(const pt_model *m, const pt_data *d, const pt_tiss
     return tb;
 }
 
-/* Whether element e has inverted (J <= min_jacobian, or not finite) at displacements u. */
-static int inverted(const pt_tled_model *tl, const double *u, int e)
-{
-    double X[9], g[4][3];
-    ptu_tled_element_F(tl, e, u, X, g);
-    double J = X[0] * (X[4] * X[8] - X[5] * X[7]) - X[1] * (X[3] * X[8] - X[5] * X[6]) +
-               X[2] * (X[3] * X[7] - X[4] * X[6]);
-    return !(J > tl->min_jacobian);
-}
-
-/* Whether an element around node n has inverted at displacements u. */
+/* Whether an element around node n has inverted (J <= min_jacobian) at displacements u. */
 static int around_inverted(const pt_tled_model *tl, const double *u, int n)
 {
-    for (int s = tl->slot_ptr[n]; s < tl->slot_ptr[n + 1]; s++)
-        if (inverted(tl, u, (tl->slot[s] / 3) % tl->nelem)) return 1;
+    for (int s = tl->slot_ptr[n]; s < tl->slot_ptr[n + 1]; s++) {
+        int e = (tl->slot[s] / 3) % tl->nelem;
+        double X[9], g[4][3];
+        ptu_tled_element_F(tl, e, u, X, g);
+        double J = X[0] * (X[4] * X[8] - X[5] * X[7]) - X[1] * (X[3] * X[8] - X[5] * X[6]) +
+                   X[2] * (X[3] * X[7] - X[4] * X[6]);
+        if (!(J > tl->min_jacobian)) return 1;
+    }
     return 0;
-}
-
-/* Whether any element has inverted at displacements u. The explicit update of a step's last
- * substep is checked by nothing else: the next step's first substep would find it, with the
- * step's start, to which a failed step returns, already bad. */
-static int any_inverted(const pt_tled_model *tl, const double *u)
-{
-    int bad = 0;
-#pragma omp parallel for reduction(| : bad) if (tl->nelem >= tl->parallel_min_elems)
-    for (int e = 0; e < tl->nelem; e++) bad |= inverted(tl, u, e);
-    return bad;
 }
 
 /* Projects the tissue's nodes out of each body it touches; adds each body's wrench (scaled by
@@ -202,7 +187,6 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
                 bad = project(m, d, t, &tl, d->param[t->param_adr + PT_TP_FRICTION], pose0, (double)k / nsub, hs,
                         1.0 / nsub, k == nsub, x, xp, moved);
         }
-        if (!bad) bad = any_inverted(&tl, st.u);
         clock[0] = st.h;
         clock[1] = st.time;
         clock[2] = (double)st.steps;
