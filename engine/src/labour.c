@@ -168,14 +168,18 @@ void labour_update(const pt_model *m, pt_data *d)
     if (head_support(m, d, ptu_v3(0, 1, 0)).y < m->outlet_y && !has(d, PT_EV_HEAD_BORN)) {
         happen(d, PT_EV_HEAD_BORN);
         tr[TR_ROT_BORN] = rot;
+        tr[TR_TRUNK_Y_BORN] = tc[1];
     }
     if (has(d, PT_EV_HEAD_BORN)) {
         double turned = fabs(rot - tr[TR_ROT_BORN]);
         if (turned >= 15) happen(d, PT_EV_RESTITUTION);
         if (turned >= 45) happen(d, PT_EV_EXTERNAL_ROTATION);
     }
-    /* delivered: the trunk past the outlet after the head, not round the outside of the pelvis */
-    if (has(d, PT_EV_HEAD_BORN) && tc[1] < m->outlet_y) happen(d, PT_EV_EXPULSION);
+    /* delivered: the trunk past the outlet after the head. A trunk whose centre was past it
+     * already when the head was born went round the outside of the pelvis (behind the sacrum,
+     * where no uterus holds it) and dragged the head out: that is no delivery. */
+    if (has(d, PT_EV_HEAD_BORN) && tr[TR_TRUNK_Y_BORN] >= m->outlet_y && tc[1] < m->outlet_y)
+        happen(d, PT_EV_EXPULSION);
 
     /* arrest: no 2 mm of descent for stall_s, before delivery */
     if (lead.y <= tr[TR_PROGRESS_Y] - 0.002) {

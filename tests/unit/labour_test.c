@@ -181,6 +181,21 @@ static void expulsion_needs_the_head_born(void)
     pt_model_free(m);
 }
 
+/* A trunk already past the outlet when the head is born went round the outside of the pelvis
+ * and dragged the head out: no expulsion, however low it goes. */
+static void a_trunk_round_the_outside_is_no_delivery(void)
+{
+    pt_model *m = kinematic("LOT", "");
+    if (!m) return;
+    const waypoint w[] = {{0.10, 0, 0, 0}, {0.02, 0, 0, -0.5}, {-0.16, 0, 0, -0.5}, {-0.16, 0, 0, -0.8}};
+    pt_data *d = play(m, w, 4, 1);
+    CHECK(pt_event_time(m, d, PT_EV_HEAD_BORN) > 1);
+    CHECK(d->body_pos[3 * m->trunk_body + 1] < m->outlet_y - 0.5);
+    CHECK(pt_event_time(m, d, PT_EV_EXPULSION) < 0);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
 static void arrests_say_why(void)
 {
     struct { const char *pos; double rot_end; int born; int reason; } cases[] = {
@@ -221,5 +236,6 @@ static void labour_errors_are_named(void)
 }
 
 CHECK_MAIN("labour", CASE(expulsion_profile), CASE(fetal_positions_set_the_initial_rotation),
-           CASE(cardinal_movements_in_order), CASE(expulsion_needs_the_head_born), CASE(arrests_say_why),
+           CASE(cardinal_movements_in_order), CASE(expulsion_needs_the_head_born),
+           CASE(a_trunk_round_the_outside_is_no_delivery), CASE(arrests_say_why),
            CASE(labour_errors_are_named))
