@@ -30,12 +30,16 @@ async function slow_cpu_degrades_step_by_step() {
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('Emulation.setCPUThrottlingRate', { rate: 15 });
   try {
+    const t0 = Date.now();
+    const rung = (what, s) => console.log(`# ${what} after ${((Date.now() - t0) / 1000).toFixed(1)} s: timers ${s.lagMs.toFixed(0)} ms late, drawing ${s.drawMs.toFixed(1)} ms, ${s.frameHz.toFixed(1)} frames/s`);
     const plain = await waitFor(page, (s) => s.surfaceOnly, 'the throttled page never drew plain surfaces', 120000);
+    rung('plain surfaces', plain);
     check(plain.pixelRatio === 0.5, `plain surfaces before the resolution was lowered (pixel ratio ${plain.pixelRatio})`);
     const t = await page.evaluate(read);
     check(t.tissues.surfaceOnly && !t.tissues.legendShown && t.tissues.list.every((x) => x.plain), `tissues ${JSON.stringify(t.tissues)}`);
     check(t.quality.includes('tissues as plain surfaces') && t.quality.includes('reduced resolution'), `notice "${t.quality}"`);
     const limited = await waitFor(page, (s) => s.rateHz > 0, 'the throttled page never limited its frames', 120000);
+    rung('frames limited', limited);
     check(limited.rateHz >= 2 && limited.rateHz < 30, `rate ${limited.rateHz}`);
   } finally {
     await cdp.send('Emulation.setCPUThrottlingRate', { rate: 1 });

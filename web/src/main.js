@@ -345,7 +345,8 @@ window.partus = {
   get status() {
     return { role: state.role, session: state.session, connected: conn.connected, connects: conn.connects,
              frames: state.frames, seq: state.lastSeq, simTime: state.simTime, running: state.running,
-             fps: state.fps, frameHz: state.frameHz, drawMs: state.drawMs, surfaceOnly: quality.surfaceOnly, rateHz: quality.rateHz,
+             fps: state.fps, frameHz: state.frameHz, drawMs: state.drawMs, lagMs: quality.lagMs, surfaceOnly: quality.surfaceOnly,
+             rateHz: quality.rateHz,
              frameBytes: conn.lastFrameBytes, samples: series.length,
              plotPoints: Object.fromEntries([...plots.plots.keys()].map((k) => [k, plots.points(k)])),
              plotLast: Object.fromEntries([...plots.plots.keys()].map((k) => [k, plots.last(k)])),
