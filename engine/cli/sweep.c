@@ -22,8 +22,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#define MAX_KEYS SWEEP_MAX_KEYS
-
 static int fail(const char *spec, const char *what)
 {
     fprintf(stderr, "partus sweep: %s: %s\n", spec, what);
@@ -48,7 +46,7 @@ static json_t *expand_grid(json_t *grid, sweep *s)
         }
         json_decref(cases);
         cases = next;
-        if (s->nkeys < MAX_KEYS) snprintf(s->key[s->nkeys++], sizeof s->key[0], "%s", key);
+        if (s->nkeys < SWEEP_MAX_KEYS) snprintf(s->key[s->nkeys++], sizeof s->key[0], "%s", key);
     }
     return cases;
 }
@@ -117,7 +115,7 @@ static int load_sweep(const char *path, sweep *s)
     if (grid) {
         const char *key;
         json_t *v;
-        if (!json_is_object(grid) || json_object_size(grid) == 0 || json_object_size(grid) > MAX_KEYS) {
+        if (!json_is_object(grid) || json_object_size(grid) == 0 || json_object_size(grid) > SWEEP_MAX_KEYS) {
             fail(path, "grid: expected an object of at most 16 keys, each a list of numbers");
             goto done;
         }
@@ -140,7 +138,7 @@ static int load_sweep(const char *path, sweep *s)
                 if (!json_is_number(v)) { fail(path, "list: values must be numbers"); goto done; }
                 int known = 0;
                 for (int k = 0; k < s->nkeys; k++) known |= strcmp(s->key[k], key) == 0;
-                if (!known && s->nkeys < MAX_KEYS) snprintf(s->key[s->nkeys++], sizeof s->key[0], "%s", key);
+                if (!known && s->nkeys < SWEEP_MAX_KEYS) snprintf(s->key[s->nkeys++], sizeof s->key[0], "%s", key);
             }
         }
         s->cases = json_incref(list);
