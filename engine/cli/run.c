@@ -72,7 +72,7 @@ static void csv_header(FILE *f, const pt_model *m)
     for (int i = 0; i < pt_tissue_count(m); i++) {
         pt_tissue_info ti;
         pt_tissue_get(m, i, &ti);
-        fprintf(f, ",%1$s_force_n,%1$s_max_stretch", ti.name);
+        fprintf(f, ",%1$s_force_n,%1$s_max_stretch,%1$s_inverted_elements", ti.name);
     }
     fprintf(f, ",kinetic_energy_j\n");
 }
@@ -97,8 +97,8 @@ static int csv_row(FILE *f, const pt_model *m, const pt_data *d, plot_series *pl
     for (int i = 0; i < pt_tissue_count(m); i++) {
         pt_tissue_status st;
         pt_tissue_status_get(m, d, i, &st);
-        fprintf(f, ",%.6g,%.6g", sqrt(st.force[0] * st.force[0] + st.force[1] * st.force[1] + st.force[2] * st.force[2]),
-                pt_tissue_max_stretch(m, d, i, NULL));
+        fprintf(f, ",%.6g,%.6g,%d", sqrt(st.force[0] * st.force[0] + st.force[1] * st.force[1] + st.force[2] * st.force[2]),
+                pt_tissue_max_stretch(m, d, i, NULL), pt_tissue_inverted_elements(m, d, i));
     }
     fprintf(f, ",%.9g\n", x.kinetic_energy);
     return plot_append(plot, d->time, 100.0 * l.leading_y, l.rotation_deg, x.neck_flexion / PT_DEG,
@@ -166,9 +166,10 @@ static int write_summary(const char *path, const pt_model *m, const pt_data *d, 
         pt_tissue_get(m, i, &ti);
         pt_tissue_status_get(m, d, i, &st);
         fprintf(f, "%s\n    {\"name\": \"%s\", \"nodes\": %d, \"elements\": %d, \"mass_scale\": %.6g, "
-                   "\"stable_substep_s\": %.6g, \"substeps\": %ld, \"rollbacks\": %d, \"max_stretch\": %.6g}",
+                   "\"stable_substep_s\": %.6g, \"substeps\": %ld, \"rollbacks\": %d, \"max_stretch\": %.6g, "
+                   "\"inverted_elements\": %d}",
                 i ? "," : "", ti.name, ti.nnode, ti.nelem, ti.mass_scale, ti.dt_substep, st.substeps, st.rollbacks,
-                pt_tissue_max_stretch(m, d, i, NULL));
+                pt_tissue_max_stretch(m, d, i, NULL), pt_tissue_inverted_elements(m, d, i));
     }
     fprintf(f, "%s],\n", pt_tissue_count(m) ? "\n  " : "");
     fprintf(f, "  \"final\": {\"neck_flexion_deg\": %.6g, \"neck_axial_rotation_deg\": %.6g, "

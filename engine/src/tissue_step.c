@@ -103,8 +103,9 @@ static int around_inverted(const pt_tled_model *tl, const double *u, int n)
 /* Projects the tissue's nodes out of each body it touches; adds each body's wrench (scaled by
  * weight) to its contact block and, when last, records the mass and centroid of the nodes in
  * contact. x, xp: world positions now and one substep earlier, moved: node indices (work
- * space). Returns 1 when a projection inverted an element next to a node it moved (the next
- * substep would only find it, and the step's end state must be good to roll back to), else 0. */
+ * space). Returns 1 when a projection inverted an element next to a node it moved: a body is
+ * crushing the tissue, and the step is refused so that the bodies pressing on it stop (step.c);
+ * else 0. */
 static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_tled_model *tl, double friction,
                     const double *pose0, double frac, double hs, double weight, int last, double *x, double *xp,
                     int *moved)

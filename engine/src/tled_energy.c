@@ -75,7 +75,8 @@ double pt_tled_strain_energy(const pt_tled_model *m, const double *u)
         double J = det3(X);
         double I1 = 0;
         for (int k = 0; k < 9; k++) I1 += X[k] * X[k];
-        w += m->vol[e] * (0.5 * mu * (pow(J, -2.0 / 3.0) * I1 - 3.0) + (anp ? 0.0 : 0.5 * K * (J - 1.0) * (J - 1.0)));
+        double iso = J < PTU_TLED_J_ISO ? ptu_tled_iso_factor_low(J) : pow(J, -2.0 / 3.0);
+        w += m->vol[e] * (0.5 * mu * (iso * I1 - 3.0) + (anp ? 0.0 : 0.5 * K * (J - 1.0) * (J - 1.0)));
     }
     for (int n = 0; n < m->nnode && anp; n++) {
         double d = ptu_tled_nodal_dilatation(m, u, n);

@@ -29,14 +29,17 @@
  * in each caller, so each element formulation gets its own loop. */
 static inline __attribute__((always_inline)) int element_block_impl(const pt_tled_model *m, const double *restrict u,
                                                                     const double *restrict pn, double *restrict fe,
-                                                                    int e0, int n, const int anp)
+                                                                    int e0, int n, int *restrict inverted,
+                                                                    const int anp)
 {
     const int ne = m->nelem;
     const int *restrict en = m->elem;
     const double *restrict g = m->dhdx;
     const double *restrict vol = m->vol;
     const double mu = m->material.shear, K = m->material.bulk, jmin = m->min_jacobian;
-    double Xb[9][BLK], Jb[BLK], pb[BLK];
+    /* Per element: F, J, the isochoric factor g = J^-2/3 and -3/2 dg/dJ = J^-5/3 (both as
+     * continued below PTU_TLED_J_ISO). */
+    double Xb[9][BLK], Jb[BLK], pb[BLK], qb[BLK];
 
 #pragma omp simd
     for (int k = 0; k < n; k++) {
@@ -55,6 +58,7 @@ static inline __attribute__((always_inline)) int element_block_impl(const pt_tle
         y3 = y * y * y, y = y * (y3 + 2.0 * J) / (2.0 * y3 + J);
         y3 = y * y * y, y = y * (y3 + 2.0 * J) / (2.0 * y3 + J);
         pb[k] = 1.0 / (y * y);
+        qb[k] = pb[k] / J;
         Jb[k] = J;
         Xb[0][k] = X00, Xb[1][k] = X01, Xb[2][k] = X02;
         Xb[3][k] = X10, Xb[4][k] = X11, Xb[5][k] = X12;
@@ -63,14 +67,21 @@ static inline __attribute__((always_inline)) int element_block_impl(const pt_tle
     int bad = 0;
     for (int k = 0; k < n; k++) {
         double J = Jb[k];
-        if (!(J > jmin) || !isfinite(J)) {
+        if (!isfinite(J)) {
             bad++;
             /* Keep the arithmetic finite; the caller discards this evaluation. */
             Jb[k] = 1.0;
-            pb[k] = 1.0;
+            pb[k] = qb[k] = 1.0;
+            continue;
+        }
+        *inverted += !(J > jmin);
+        if (J < PTU_TLED_J_ISO) {
+            pb[k] = ptu_tled_iso_factor_low(J);
+            qb[k] = ptu_tled_iso_factor_low(PTU_TLED_J_ISO) / PTU_TLED_J_ISO;
         } else if (J < 0.5 || J > 2.0) {
             double c = cbrt(J);
             pb[k] = 1.0 / (c * c);
+            qb[k] = pb[k] / J;
         }
     }
 #pragma omp simd
@@ -80,43 +91,30 @@ static inline __attribute__((always_inline)) int element_block_impl(const pt_tle
         double X10 = Xb[3][k], X11 = Xb[4][k], X12 = Xb[5][k];
         double X20 = Xb[6][k], X21 = Xb[7][k], X22 = Xb[8][k];
         double J = Jb[k];
-        /* C = X^T X */
-        double C00 = X00 * X00 + X10 * X10 + X20 * X20;
-        double C11 = X01 * X01 + X11 * X11 + X21 * X21;
-        double C22 = X02 * X02 + X12 * X12 + X22 * X22;
-        double C01 = X00 * X01 + X10 * X11 + X20 * X21;
-        double C02 = X00 * X02 + X10 * X12 + X20 * X22;
-        double C12 = X01 * X02 + X11 * X12 + X21 * X22;
-        /* C^-1 = adj(C) / det C with det C = J^2 */
-        double iJ2 = 1.0 / (J * J);
-        double Ci00 = (C11 * C22 - C12 * C12) * iJ2;
-        double Ci11 = (C00 * C22 - C02 * C02) * iJ2;
-        double Ci22 = (C00 * C11 - C01 * C01) * iJ2;
-        double Ci01 = (C02 * C12 - C01 * C22) * iJ2;
-        double Ci02 = (C01 * C12 - C02 * C11) * iJ2;
-        double Ci12 = (C01 * C02 - C00 * C12) * iJ2;
-        /* S = mu J^-2/3 (I - trC/3 C^-1) + K J (J - 1) C^-1, times the volume */
+        /* P = a F + c cof(F), the Neo-Hookean stress in first Piola-Kirchhoff form (F S = a F +
+         * (b / J) cof F with cof F = J F^-T): finite through J = 0, where the volumetric part
+         * K (J - 1) cof F pushes an inverted element back out. The isochoric part's J^-5/3 is
+         * -3/2 d(J^-2/3)/dJ; below PTU_TLED_J_ISO, -3/2 the slope of the tangent line there. */
+        double trC = X00 * X00 + X01 * X01 + X02 * X02 + X10 * X10 + X11 * X11 + X12 * X12 + X20 * X20 +
+                     X21 * X21 + X22 * X22;
         double V = vol[e];
         double a = V * mu * pb[k];
-        double b;
+        double c;
         if (anp) {
             double p = 0.25 * (pn[en[e]] + pn[en[ne + e]] + pn[en[2 * ne + e]] + pn[en[3 * ne + e]]);
-            b = V * J * p - a * (C00 + C11 + C22) / 3.0;
+            c = V * p - V * mu * qb[k] * trC / 3.0;
         } else {
-            b = V * K * J * (J - 1.0) - a * (C00 + C11 + C22) / 3.0;
+            c = V * K * (J - 1.0) - V * mu * qb[k] * trC / 3.0;
         }
-        double S00 = a + b * Ci00, S11 = a + b * Ci11, S22 = a + b * Ci22;
-        double S01 = b * Ci01, S02 = b * Ci02, S12 = b * Ci12;
-        /* P = X S */
-        double P00 = X00 * S00 + X01 * S01 + X02 * S02;
-        double P01 = X00 * S01 + X01 * S11 + X02 * S12;
-        double P02 = X00 * S02 + X01 * S12 + X02 * S22;
-        double P10 = X10 * S00 + X11 * S01 + X12 * S02;
-        double P11 = X10 * S01 + X11 * S11 + X12 * S12;
-        double P12 = X10 * S02 + X11 * S12 + X12 * S22;
-        double P20 = X20 * S00 + X21 * S01 + X22 * S02;
-        double P21 = X20 * S01 + X21 * S11 + X22 * S12;
-        double P22 = X20 * S02 + X21 * S12 + X22 * S22;
+        double P00 = a * X00 + c * (X11 * X22 - X12 * X21);
+        double P01 = a * X01 + c * (X12 * X20 - X10 * X22);
+        double P02 = a * X02 + c * (X10 * X21 - X11 * X20);
+        double P10 = a * X10 + c * (X02 * X21 - X01 * X22);
+        double P11 = a * X11 + c * (X00 * X22 - X02 * X20);
+        double P12 = a * X12 + c * (X01 * X20 - X00 * X21);
+        double P20 = a * X20 + c * (X01 * X12 - X02 * X11);
+        double P21 = a * X21 + c * (X02 * X10 - X00 * X12);
+        double P22 = a * X22 + c * (X00 * X11 - X01 * X10);
         /* f_a = P grad h_a; corner 3 takes minus the sum */
         double sx = 0, sy = 0, sz = 0;
 #define PT_TLED_FORCE(c)                                                                           \
@@ -142,16 +140,17 @@ static inline __attribute__((always_inline)) int element_block_impl(const pt_tle
 }
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) static int
-element_block(const pt_tled_model *m, const double *restrict u, double *restrict fe, int e0, int n)
+element_block(const pt_tled_model *m, const double *restrict u, double *restrict fe, int e0, int n,
+              int *restrict inverted)
 {
-    return element_block_impl(m, u, NULL, fe, e0, n, 0);
+    return element_block_impl(m, u, NULL, fe, e0, n, inverted, 0);
 }
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) static int
 element_block_anp(const pt_tled_model *m, const double *restrict u, const double *restrict pn, double *restrict fe,
-                  int e0, int n)
+                  int e0, int n, int *restrict inverted)
 {
-    return element_block_impl(m, u, pn, fe, e0, n, 1);
+    return element_block_impl(m, u, pn, fe, e0, n, inverted, 1);
 }
 
 /* V_e (J_e - 1) / 4 of every element into the x component of each of its four slots in fe, for
@@ -181,9 +180,10 @@ volume_block(const pt_tled_model *m, const double *restrict u, double *restrict 
     }
 }
 
-void ptu_tled_elements(const pt_tled_model *m, const double *u, double *fe, double *pn, int *bad)
+void ptu_tled_elements(const pt_tled_model *m, const double *u, double *fe, double *pn, int *nonfinite,
+                       int *inverted)
 {
-    int mine = 0;
+    int mine = 0, flat = 0;
     int nblk = (m->nelem + BLK - 1) / BLK;
     if (m->element == PTT_TLED_ANP) {
 #pragma omp for schedule(static)
@@ -203,12 +203,17 @@ void ptu_tled_elements(const pt_tled_model *m, const double *u, double *fe, doub
     for (int b = 0; b < nblk; b++) {
         int e0 = b * BLK;
         int n = m->nelem - e0 < BLK ? m->nelem - e0 : BLK;
-        mine += m->element == PTT_TLED_ANP ? element_block_anp(m, u, pn, fe, e0, n) : element_block(m, u, fe, e0, n);
+        mine += m->element == PTT_TLED_ANP ? element_block_anp(m, u, pn, fe, e0, n, &flat)
+                                           : element_block(m, u, fe, e0, n, &flat);
     }
-    /* An integer sum: the same in any order. */
+    /* Integer sums: the same in any order. */
     if (mine) {
 #pragma omp atomic
-        *bad += mine;
+        *nonfinite += mine;
+    }
+    if (flat && inverted) {
+#pragma omp atomic
+        *inverted += flat;
     }
 #pragma omp barrier
 }
@@ -227,13 +232,13 @@ void ptu_tled_gather(const pt_tled_model *m, const double *fe, int n, double f[3
 
 int pt_tled_internal_forces(const pt_tled_model *m, const double *u, double *fe, double *f_int)
 {
-    int bad = 0;
+    int nonfinite = 0, inverted = 0;
 #pragma omp parallel if (m->nelem >= m->parallel_min_elems)
     {
         /* The pressures are consumed before the gather overwrites f_int. */
-        ptu_tled_elements(m, u, fe, f_int, &bad);
+        ptu_tled_elements(m, u, fe, f_int, &nonfinite, &inverted);
 #pragma omp for schedule(static)
         for (int n = 0; n < m->nnode; n++) ptu_tled_gather(m, fe, n, f_int + 3 * n);
     }
-    return bad;
+    return nonfinite + inverted;
 }

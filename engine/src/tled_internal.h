@@ -4,6 +4,8 @@
 
 #include "partus/tled.h"
 
+#include <math.h>
+
 void ptu_tled_errf(char *err, size_t errsz, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 /* Fills dmask, dvalue, load and nconstrained from the definition's boundary conditions. */
@@ -13,11 +15,26 @@ int ptu_tled_compile_bc(pt_tled_model *m, const pt_tled_def *def, char *err, siz
  * gradients g (4 x 3). */
 void ptu_tled_element_F(const pt_tled_model *m, int e, const double *u, double X[9], double g[4][3]);
 
+/* The isochoric Neo-Hookean energy mu/2 (J^-2/3 I1 - 3) is singular at J = 0. Below this volume
+ * ratio J^-2/3 is continued by its tangent line, so the energy stays C1 and its force bounded
+ * through J = 0: an element crushed flat or through itself (between a fetal head and bone)
+ * pushes back out instead of stopping the step. */
+#define PTU_TLED_J_ISO 0.2
+
+/* J^-2/3 as continued below PTU_TLED_J_ISO, for J < PTU_TLED_J_ISO. */
+static inline double ptu_tled_iso_factor_low(double J)
+{
+    double c = cbrt(PTU_TLED_J_ISO);
+    return (5.0 - 2.0 * J / PTU_TLED_J_ISO) / (3.0 * c * c);
+}
+
 /* Element nodal forces fe for displacements u. Call from inside a parallel region (it is an
- * orphaned omp for ending in a barrier); adds the number of inverted elements to *bad
- * (shared, set to 0 before the region). pn (nnode) receives the nodal pressures of the average
- * nodal pressure element (unused by the linear one). */
-void ptu_tled_elements(const pt_tled_model *m, const double *u, double *fe, double *pn, int *bad);
+ * orphaned omp for ending in a barrier); adds the number of elements with a non-finite J to
+ * *nonfinite and, unless inverted is NULL, of those with J <= min_jacobian (inverted, given
+ * finite restoring forces) to *inverted (both shared, set to 0 before the region). pn (nnode)
+ * receives the nodal pressures of the average nodal pressure element (unused by the linear one). */
+void ptu_tled_elements(const pt_tled_model *m, const double *u, double *fe, double *pn, int *nonfinite,
+                       int *inverted);
 /* J_n - 1 of node n at displacements u: the volume change of the quarter-elements around it
  * over their reference volume (the average nodal pressure element's volumetric strain). */
 double ptu_tled_nodal_dilatation(const pt_tled_model *m, const double *u, int n);

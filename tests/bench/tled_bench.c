@@ -152,10 +152,10 @@ int main(int argc, char **argv)
         pt_tetmesh_free(&mesh);
     }
     /* Counted from tled_forces.c and tled_step.c, per element: deformation gradient 9 differences
-     * + 27 mul + 27 add = 63; det 14; cube root (3 Halley steps) and J^-2/3 29; C 30; C^-1 26;
-     * stress 20; P = X S 45; forces 3 x 18 = 54; gather 12; nodal update 24 per node x ~0.2 nodes
-     * per element = 5: 298 in all. */
-    const double flops = 298;
+     * + 27 mul + 27 add = 63; det 14; cube root (3 Halley steps) and J^-2/3 29; tr C 17; stress
+     * factors 10; cof F 27; P = a F + c cof F 27; forces 3 x 18 = 54; gather 12; nodal update 24
+     * per node x ~0.2 nodes per element = 5: 258 in all. */
+    const double flops = 258;
     /* Bytes that must cross the memory hierarchy per element update: connectivity 16, gradients
      * 72, volume 8, element forces written and read back 192, gather slots 16, plus the nodal
      * arrays (u, u_prev, f_int and the rollback copy read and written, loads, masks, masses:

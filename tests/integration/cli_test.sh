@@ -68,14 +68,15 @@ cat >"$tmp/tissue.json" <<'JSON'
 JSON
 out=$("$partus" run "$tmp/tissue.json" --out "$tmp/tissue" 2>&1); rc=$?
 header=$(head -1 "$tmp/tissue/metrics.csv" 2>/dev/null)
-if [ $rc -eq 0 ] && [[ $header == *block_force_n,block_max_stretch* ]] \
+if [ $rc -eq 0 ] && [[ $header == *block_force_n,block_max_stretch,block_inverted_elements* ]] \
    && /usr/bin/python3 -c "
 import csv, json, sys
 t = json.load(open('$tmp/tissue/summary.json'))['tissues'][0]
 rows = list(csv.DictReader(open('$tmp/tissue/metrics.csv')))
 last = rows[-1]
 ok = (t['name'] == 'block' and t['elements'] == 8 * 3 * 8 * 5 and t['mass_scale'] > 1 and t['rollbacks'] == 0
-      and 1.0 < t['max_stretch'] < 1.5 and abs(float(last['block_force_n']) - 9.81) < 0.2)
+      and 1.0 < t['max_stretch'] < 1.5 and abs(float(last['block_force_n']) - 9.81) < 0.2
+      and t['inverted_elements'] == 0 and last['block_inverted_elements'] == '0')
 sys.exit(0 if ok else 1)"; then
   pass run_reports_tissues; else fail run_reports_tissues "rc=$rc $out $(cat "$tmp/tissue/summary.json" 2>/dev/null)"; fi
 

@@ -5,6 +5,7 @@
  * solution at rest, and a bad formulation is refused. */
 #include "check.h"
 #include "partus/tled.h"
+#include "tled_gradient.h"
 
 #include <math.h>
 #include <omp.h>
@@ -48,17 +49,8 @@ static void forces_are_energy_gradient(void)
         u[k] = 0.01 * ((double)(r >> 11) / 9007199254740992.0 - 0.5) + 0.05 * m.x0[k] * (k % 3 == 1 ? -1 : 0.5);
     }
     CHECK_EQ_INT(pt_tled_internal_forces(&m, u, fe, f), 0);
-    double fmax_ = 0, errmax = 0;
-    for (int k = 0; k < n3; k++) {
-        double h = 1e-7, s = u[k];
-        u[k] = s + h;
-        double wp = pt_tled_strain_energy(&m, u);
-        u[k] = s - h;
-        double wm = pt_tled_strain_energy(&m, u);
-        u[k] = s;
-        errmax = fmax(errmax, fabs((wp - wm) / (2 * h) - f[k]));
-        fmax_ = fmax(fmax_, fabs(f[k]));
-    }
+    double fmax_ = 0, errmax = tled_energy_gradient_error(&m, u, f);
+    for (int k = 0; k < n3; k++) fmax_ = fmax(fmax_, fabs(f[k]));
     CHECK(fmax_ > 10);
     CHECK_MSG(errmax <= 1e-6 * fmax_, "force differs from the energy gradient by %g (max force %g)", errmax, fmax_);
     /* The nodal volumetric energy is not the elements' one: the formulations differ here. */

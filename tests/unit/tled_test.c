@@ -1,8 +1,10 @@
 /* TLED model compile, kernel and step: precomputed quantities against hand values, objectivity,
- * the tangent against finite differences, thread-count determinism, rollback on inversion. */
+ * the tangent against finite differences, thread-count determinism, forces through inversion and
+ * recovery from it, rollback on a non-finite value. */
 #include "check.h"
 #include "partus/tled.h"
 #include "spec_tissue.h"
+#include "tled_gradient.h"
 
 #include <math.h>
 #include <omp.h>
@@ -284,6 +286,96 @@ static void substeps_follow_critical_step(void)
     pt_tetmesh_free(&mesh);
 }
 
+/* Internal forces against central differences of the strain energy, for both element
+ * formulations, with one corner of a cell moved towards the opposite corner and past it: the
+ * elements around it go through J = 0.2, where the isochoric term changes form, to J = 0 and
+ * below. The forces stay the energy's gradient, finite, and push the corner back. */
+static void forces_are_the_energy_gradient_through_inversion(void)
+{
+    for (int anp = 0; anp < 2; anp++) {
+        pt_tetmesh mesh = box(1, 1, 1, PTT_SPLIT6);
+        pt_tled_def def = pt_tled_default_def();
+        def.element = anp ? PTT_TLED_ANP : PTT_TLED_LINEAR;
+        pt_tled_model m;
+        char err[256];
+        CHECK_MSG(pt_tled_compile(&mesh, &def, &m, err, sizeof err) == 0, "%s", err);
+        int n3 = 3 * m.nnode, corner = -1;
+        for (int n = 0; n < m.nnode; n++)
+            if (m.x0[3 * n] == 1 && m.x0[3 * n + 1] == 0.5 && m.x0[3 * n + 2] == 0.25) corner = n;
+        CHECK(corner >= 0);
+        double *u = calloc(n3, sizeof *u), *f = malloc(sizeof(double) * n3), *fe = malloc(sizeof(double) * 12 * m.nelem);
+        const double travel[] = {0.5, 0.8, 0.85, 0.95, 1.0, 1.2};
+        for (int t = 0; t < 6; t++) {
+            for (int i = 0; i < 3; i++) u[3 * corner + i] = -travel[t] * m.x0[3 * corner + i];
+            int inverted = pt_tled_internal_forces(&m, u, fe, f);
+            double fbig = 0, err_max = tled_energy_gradient_error(&m, u, f);
+            for (int k = 0; k < n3; k++) fbig = fmax(fbig, fabs(f[k]));
+            double push = 0; /* the force on the corner along its way back */
+            for (int i = 0; i < 3; i++) push -= f[3 * corner + i] * m.x0[3 * corner + i];
+            printf("%s, corner %.0f%% of the way: %d inverted, |f| %.4g N, |f - dW/du| %.3g N, pushed back %s\n",
+                   anp ? "ANP" : "linear", 100 * travel[t], inverted, fbig, err_max, push > 0 ? "yes" : "no");
+            CHECK(isfinite(fbig) && fbig > 0);
+            CHECK_MSG(err_max < 1e-5 * fbig, "travel %g: forces off the energy gradient by %g of %g", travel[t],
+                      err_max, fbig);
+            CHECK_MSG(push > 0, "travel %g: the corner is not pushed back", travel[t]);
+            if (travel[t] >= 1.0) CHECK(inverted > 0);
+        }
+        free(u), free(f), free(fe);
+        pt_tled_model_free(&m);
+        pt_tetmesh_free(&mesh);
+    }
+}
+
+/* A node thrown through the elements above it inverts them. The advance does not stop: their
+ * restoring force pushes the node back, and the block returns to its reference shape with no
+ * element inverted. */
+static void a_crushed_block_recovers(void)
+{
+    pt_tetmesh mesh = box(6, 3, 3, PTT_SPLIT5);
+    int *fixed = malloc(sizeof(int) * mesh.nnode), nf = 0, node = -1;
+    for (int n = 0; n < mesh.nnode; n++) {
+        const double *x = mesh.node + 3 * n;
+        if (x[0] == 0) fixed[nf++] = n;
+        if (fabs(x[0] - 0.5) < 1e-9 && fabs(x[1] - 0.5 / 3) < 1e-9 && fabs(x[2] - 0.25 / 3) < 1e-9) node = n;
+    }
+    CHECK(node >= 0);
+    pt_tled_def def = pt_tled_default_def();
+    def.damping = 50;
+    def.fixed = fixed, def.nfixed = nf;
+    pt_tled_model m;
+    char err[256];
+    CHECK_MSG(pt_tled_compile(&mesh, &def, &m, err, sizeof err) == 0, "%s", err);
+    free(fixed);
+    pt_tled_state s;
+    pt_tled_scratch w;
+    CHECK(pt_tled_state_init(&m, &s) == 0);
+    /* 1.3 layers up, past the node above (a throw of 2 layers needs half the stable substep: the
+     * substep is the one at rest, and the stretched elements under the node are stiffer) */
+    const double throw_m = 1.3 * 0.25 / 3;
+    s.u[3 * node + 2] = s.u_prev[3 * node + 2] = throw_m;
+    CHECK(pt_tled_scratch_init(&m, &w, &s) == 0);
+    int n3 = 3 * m.nnode;
+    double *f = malloc(sizeof(double) * n3), *fe = malloc(sizeof(double) * 12 * m.nelem);
+    int inverted = pt_tled_internal_forces(&m, s.u, fe, f);
+    CHECK(inverted > 0);
+    int refused = 0;
+    for (int k = 0; k < 1000; k++) refused += pt_tled_advance(&m, &s, &w, 2 * m.dt_stable) != 0;
+    double umax = 0;
+    for (int k = 0; k < n3; k++) umax = fmax(umax, fabs(s.u[k]));
+    int after = pt_tled_internal_forces(&m, s.u, fe, f);
+    printf("%d elements inverted at the start; after %.3f s: %d refused advances, %d inverted, |u| max %.2g m\n",
+           inverted, s.time, refused, after, umax);
+    CHECK_EQ_INT(refused, 0);
+    CHECK_EQ_INT(s.warnings, 0);
+    CHECK_EQ_INT(after, 0);
+    CHECK(umax < 1e-2 * throw_m);
+    free(f), free(fe);
+    pt_tled_scratch_free(&w);
+    pt_tled_state_free(&s);
+    pt_tled_model_free(&m);
+    pt_tetmesh_free(&mesh);
+}
+
 static int all_finite(const double *v, int n)
 {
     for (int k = 0; k < n; k++)
@@ -291,35 +383,29 @@ static int all_finite(const double *v, int n)
     return 1;
 }
 
-/* A load far beyond what the block can carry inverts elements: the advance is rolled back. */
-static void inversion_rolls_back(void)
+/* A non-finite load makes a non-finite value: the advance is rolled back to its start, and the
+ * next one (from that good state, with the load gone) passes. */
+static void a_non_finite_value_rolls_back(void)
 {
     pt_tetmesh mesh;
     pt_tled_model m;
-    loaded_block(&mesh, &m, 5e5);
+    loaded_block(&mesh, &m, 1);
     pt_tled_state s;
     pt_tled_scratch w;
     CHECK(pt_tled_state_init(&m, &s) == 0);
     CHECK(pt_tled_scratch_init(&m, &w, &s) == 0);
-    int n3 = 3 * m.nnode, rolled = 0;
+    int n3 = 3 * m.nnode;
+    for (int k = 0; k < 5; k++) CHECK_EQ_INT(pt_tled_advance(&m, &s, &w, 5 * m.dt_stable), 0);
     double *before = malloc(sizeof(double) * n3);
-    for (int k = 0; k < 200 && !rolled; k++) {
-        memcpy(before, s.u, sizeof(double) * n3);
-        long steps = s.steps;
-        int rc = pt_tled_advance(&m, &s, &w, 5 * m.dt_stable);
-        CHECK(rc == 0 || rc == 1);
-        if (rc == 1) {
-            rolled = 1;
-            CHECK_EQ_INT(s.warnings, 1);
-            /* Back to the start of this advance (or of the one before). */
-            CHECK(s.steps == steps || s.steps == steps - 5);
-        }
-        CHECK(all_finite(s.u, n3) && all_finite(s.u_prev, n3));
-    }
-    CHECK_MSG(rolled, "the overload never inverted an element");
-    /* Further advances stay rolled back and finite. */
+    memcpy(before, s.u, sizeof(double) * n3);
+    long steps = s.steps;
+    s.f_ext[3 * (m.nnode - 1)] = NAN;
     CHECK_EQ_INT(pt_tled_advance(&m, &s, &w, 5 * m.dt_stable), 1);
-    CHECK_EQ_INT(s.warnings, 2);
+    CHECK_EQ_INT(s.warnings, 1);
+    CHECK(s.steps == steps);
+    CHECK(memcmp(before, s.u, sizeof(double) * n3) == 0);
+    s.f_ext[3 * (m.nnode - 1)] = 0;
+    CHECK_EQ_INT(pt_tled_advance(&m, &s, &w, 5 * m.dt_stable), 0);
     CHECK(all_finite(s.u, n3));
     free(before);
     pt_tled_scratch_free(&w);
@@ -507,5 +593,6 @@ static void scenario_tissue(void)
 
 CHECK_MAIN("tled", CASE(compile_precomputes), CASE(rejects_bad_input), CASE(rigid_motion_is_force_free),
            CASE(tangent_matches_finite_differences), CASE(threads_bit_identical), CASE(substeps_follow_critical_step),
-           CASE(inversion_rolls_back), CASE(mass_scaling_reports_factor), CASE(boundary_conditions),
+           CASE(forces_are_the_energy_gradient_through_inversion),
+           CASE(a_crushed_block_recovers), CASE(a_non_finite_value_rolls_back), CASE(mass_scaling_reports_factor), CASE(boundary_conditions),
            CASE(implicit_steps_settle_on_static), CASE(scenario_tissue))

@@ -1,5 +1,5 @@
-/* The default labour scene (assets/scenarios/labour-lot.json) over its first 40 s, and the ROT
- * scene until its head is born. The default scene over its first 40 s: the head
+/* The default labour scene (assets/scenarios/labour-lot.json) over its first 40 s, and the
+ * half-trunk scene until its trunk is delivered. The default scene over its first 40 s: the head
  * descends into the pelvis, engages and presses on the pelvic floor, which carries part of the
  * expulsion force and stretches; nothing is rolled back. And the mass scaling it uses to step
  * the levator ani at 0.2 ms is checked against a reference run at half that step (a quarter of
@@ -102,15 +102,23 @@ static void head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outco
     CHECK_EQ_INT(ref.warnings, 0);
 }
 
-/* The ROT scene as shipped, until its head is born (at 186 s): the head descends, engages, flexes
- * and is born in order, with no step rolled back. The coarse levator's most stretched element
- * peaks at 6.3 (3.3 is what MRI-based models give for the most stretched muscle, Lien et al.
- * 2004); the bound of 8 guards against the failure this scene had while the sheet's coccygeal end
- * was held to the coccyx: a stretch of 14, an inverted element and every step rolled back from
- * 128 s. The head does not rotate: the thesis's internal rotation is still not reproduced. */
-static void rot_head_is_born_without_a_rollback(void)
+/* The half-trunk scene (thesis 4.3.4) as shipped, until its trunk is delivered: the head
+ * descends, engages, flexes and is born, and the trunk follows it through the canal and out.
+ * The thesis could not deliver a trunk. The trunk's centre stays within 7 cm of the inlet axis on
+ * its way out (4.1 cm at most in the shipped scene): it goes through the canal, not round the
+ * outside of the pelvis, where a trunk that tipped back behind the sacrum was 17 cm from it (the
+ * expulsion event refuses that too). A few steps are refused, each one in which the fetus pushed a
+ * levator element through itself and stopped for it (6 in the shipped scene). The bound of 20
+ * guards against a scene that refuses every step: at this friction labour-op-nm01 did so from
+ * 108 s while an element that the tissue's own motion had inverted could not push back out. The
+ * coarse levator's most stretched element stays below 8 (6.8 here; 3.3 is what MRI-based models
+ * give for the most stretched muscle, Lien et al. 2004); the bound guards against the failure the
+ * ROT scene had while the sheet's coccygeal end was held to the coccyx: a stretch of 14, an
+ * inverted element and every step rolled back from 128 s. The head does not rotate: the thesis's
+ * internal rotation is still not reproduced. */
+static void half_trunk_is_delivered(void)
 {
-    FILE *f = fopen("assets/scenarios/labour-rot.json", "rb");
+    FILE *f = fopen("assets/scenarios/labour-half-trunk.json", "rb");
     CHECK(f != NULL);
     if (!f) return;
     static char json[1 << 16];
@@ -119,25 +127,33 @@ static void rot_head_is_born_without_a_rollback(void)
     pt_model *m = scene_compile(json);
     if (!m) return;
     pt_data *d = pt_data_create(m);
-    double stretch = 0;
+    int trunk = pt_body_index(m, "trunk");
+    double stretch = 0, off_axis = 0;
     long n = (long)(240 / m->dt + 0.5);
-    for (long i = 0; i < n && pt_event_time(m, d, PT_EV_HEAD_BORN) < 0; i++) {
+    for (long i = 0; i < n && pt_event_time(m, d, PT_EV_EXPULSION) < 0; i++) {
         pt_step(m, d);
-        if (i % 100 == 0) stretch = fmax(stretch, pt_tissue_max_stretch(m, d, 0, NULL));
+        if (i % 100) continue;
+        stretch = fmax(stretch, pt_tissue_max_stretch(m, d, 0, NULL));
+        const double *c = &d->body_pos[3 * trunk];
+        off_axis = fmax(off_axis, sqrt(c[0] * c[0] + c[2] * c[2]));
     }
-    double born = pt_event_time(m, d, PT_EV_HEAD_BORN);
-    printf("labour-rot: head born at %.1f s; largest levator stretch %.2f; %ld warnings\n", born, stretch,
-           (long)d->warnings);
-    CHECK(born > 0);
+    double born = pt_event_time(m, d, PT_EV_HEAD_BORN), out = pt_event_time(m, d, PT_EV_EXPULSION);
+    pt_labour_metrics lm;
+    pt_labour_metrics_of(m, d, &lm);
+    printf("labour-half-trunk: head born at %.1f s, trunk delivered at %.1f s; trunk up to %.1f cm off the inlet axis; "
+           "largest levator stretch %.2f; rotation %.1f deg; %ld warnings\n",
+           born, out, 100 * off_axis, stretch, lm.rotation_deg, (long)d->warnings);
+    CHECK(born > 0 && out > born);
     CHECK(pt_event_time(m, d, PT_EV_DESCENT) < pt_event_time(m, d, PT_EV_ENGAGEMENT));
     CHECK(pt_event_time(m, d, PT_EV_ENGAGEMENT) < pt_event_time(m, d, PT_EV_FLEXION));
     CHECK(pt_event_time(m, d, PT_EV_FLEXION) < born);
     CHECK(pt_event_time(m, d, PT_EV_ARREST) < 0);
-    CHECK_EQ_INT((int)d->warnings, 0);
+    CHECK(d->warnings <= 20);
+    CHECK(off_axis < 0.07);
     CHECK(stretch < 8.0);
     pt_data_free(d);
     pt_model_free(m);
 }
 
 CHECK_MAIN("labour_scene", CASE(head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outcome),
-           CASE(rot_head_is_born_without_a_rollback))
+           CASE(half_trunk_is_delivered))

@@ -10,8 +10,8 @@
  * rest depth (within 2% of the indentation) and the force (within 0.5% of the weight).
  * Also: the rest is quiet (kinetic energy below 1e-6 J), mass scaling leaves the rest depth
  * unchanged, results are bit-identical on 1 and 2 threads, a snapshot resumes bit-identically,
- * a softer tissue set at run time lets the sphere sink deeper, and a step that would invert an
- * element is rolled back without NaN. */
+ * a softer tissue set at run time lets the sphere sink deeper, a step that would invert an
+ * element is rolled back without NaN, and a block left with elements inverted recovers. */
 #include <math.h>
 #include <omp.h>
 #include <stdlib.h>
@@ -200,5 +200,48 @@ static void an_inverting_step_is_rolled_back(void)
     pt_model_free(m);
 }
 
+/* A step can end with an element inverted: the explicit update of its last substep is not
+ * checked (checking every element after every step costs 14% of the step). Here one free node
+ * away from the sphere is thrown 1.3 layers up through the elements above it, as that update
+ * would leave it. Every following step must pass: refusing them would return to the same state
+ * and refuse again, for ever. The elements push back out and the sphere comes to rest again.
+ * (The wave the throw sends lets the frictionless sphere slide some millimetres off the
+ * centre, where the nodes under it carry it at another depth; so the depth is not compared.) */
+static void a_block_left_inverted_recovers(void)
+{
+    pt_model *m = scene_compile(scenario(8, 1e-3));
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    rest before = settle(m, d, 0.5);
+    const pt_tled_model *tl = &m->tissues->tissue[0].tled;
+    int node = -1;
+    const double layer = TOP / ((8 + 2) / 3);
+    for (int n = 0; n < tl->nnode && node < 0; n++) {
+        const double *x = tl->x0 + 3 * n;
+        if (fabs(x[0] - 0.045) < 1e-9 && fabs(x[1] - layer) < 1e-9 && fabs(x[2] - 0.045) < 1e-9) node = n;
+    }
+    CHECK(node >= 0);
+    if (node < 0) return;
+    d->tissue_u[3 * node + 1] += 1.3 * layer;
+    d->tissue_u_prev[3 * node + 1] += 1.3 * layer;
+    int inverted = pt_tissue_inverted_elements(m, d, 0);
+    CHECK(inverted > 0);
+    rest after = settle(m, d, 2.0);
+    const double *u = pt_tissue_displacement(m, d, 0);
+    double back = sqrt(u[3 * node] * u[3 * node] + u[3 * node + 1] * u[3 * node + 1] + u[3 * node + 2] * u[3 * node + 2]);
+    printf("%d elements inverted; after 2 s: %ld steps rolled back, %d inverted, the node %.3f mm from its place, "
+           "depth %.4f mm (before %.4f mm), force %.4f N, KE %.2g J\n",
+           inverted, after.warnings - before.warnings, pt_tissue_inverted_elements(m, d, 0), 1000 * back,
+           1000 * after.depth, 1000 * before.depth, after.force, after.kinetic);
+    CHECK_EQ_INT(after.warnings, before.warnings);
+    CHECK_EQ_INT(pt_tissue_inverted_elements(m, d, 0), 0);
+    CHECK(back < 1e-3);
+    CHECK_REL(after.force, MASS * G, 0.01);
+    CHECK(after.kinetic < 1e-6);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
 CHECK_MAIN("tissue_scene", CASE(rests_on_the_tissue_like_the_second_method), CASE(mass_scaling_keeps_the_rest),
-           CASE(threads_snapshot_and_runtime_material), CASE(an_inverting_step_is_rolled_back))
+           CASE(threads_snapshot_and_runtime_material), CASE(an_inverting_step_is_rolled_back),
+           CASE(a_block_left_inverted_recovers))

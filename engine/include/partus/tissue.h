@@ -58,4 +58,9 @@ int pt_tissue_body_contact_get(const pt_model *m, const pt_data *d, int i, int j
  * elements, and the element that has it; 1 at rest. Computed on demand, O(elements). */
 double pt_tissue_max_stretch(const pt_model *m, const pt_data *d, int i, int *elem);
 
+/* How many of tissue i's elements are inverted now (volume ratio J <= 0.01: crushed flat or
+ * through themselves, which the step allows and pushes back against); -1 when i is out of range.
+ * Computed on demand, O(elements). */
+int pt_tissue_inverted_elements(const pt_model *m, const pt_data *d, int i);
+
 #endif

@@ -70,7 +70,9 @@ typedef struct {
     double damping;      /* alpha of the mass-proportional damping, 1/s */
     double safety;       /* stable substep = safety * dt_bound, in (0, 1] */
     double target_dt;    /* s; when above the stable substep, density is scaled to reach it (0: off) */
-    double min_jacobian; /* an element whose volume ratio J falls to this counts as inverted */
+    double min_jacobian; /* an element whose volume ratio J falls to this counts as inverted: the
+                          * explicit step still gives it a restoring force, the implicit solve
+                          * refuses it */
     int parallel_min_elems; /* below this many elements the step runs on one thread (results are
                              * the same either way; only the start-up cost of a team differs) */
     const int *fixed;    /* nfixed node indices held at their reference position */
@@ -133,7 +135,7 @@ typedef struct {
     double time;    /* s */
     double load_scale; /* multiplies the compiled loads and prescribed displacements (1) */
     long steps;     /* substeps taken */
-    int warnings;   /* advances rolled back because an element inverted or a value blew up */
+    int warnings;   /* advances rolled back because a value blew up */
 } pt_tled_state;
 
 typedef struct {
@@ -162,10 +164,11 @@ int pt_tled_scratch_init(const pt_tled_model *m, pt_tled_scratch *w, const pt_tl
 void pt_tled_scratch_free(pt_tled_scratch *w);
 
 /* Advances the state by dt (s) in ceil(dt / dt_stable) equal substeps, one OpenMP team for all
- * of them (a single thread below parallel_min_elems). Returns 0, or 1 when an
- * element inverted (J <= min_jacobian) or a value became non-finite: then the state returns to
- * the last good one (the start of this advance, or of the previous one when the starting state
- * itself is bad) and warnings counts it. -1 for dt <= 0. No allocation, no I/O. */
+ * of them (a single thread below parallel_min_elems). An element may invert (J <= min_jacobian):
+ * it gets a bounded force that pushes it back out (pt_tled_strain_energy continues through
+ * J = 0). Returns 0, or 1 when a value became non-finite: then the state returns to the last
+ * good one (the start of this advance, or of the previous one when the starting state itself is
+ * bad) and warnings counts it. -1 for dt <= 0. No allocation, no I/O. */
 int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w, double dt);
 
 /* Internal nodal forces f_int (nnode x 3, N) for displacements u (nnode x 3), using fe (12 nelem
@@ -175,12 +178,13 @@ int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w
 int pt_tled_internal_forces(const pt_tled_model *m, const double *u, double *fe, double *f_int);
 
 /* Kinetic energy from the half-step velocity (u - u_prev)/h and strain energy at u, J (of the
- * model's element formulation). */
+ * model's element formulation; below J = 0.2 its J^-2/3 continues along its tangent line). */
 void pt_tled_energy(const pt_tled_model *m, const pt_tled_state *s, double *kinetic, double *strain);
 double pt_tled_strain_energy(const pt_tled_model *m, const double *u);
 
 /* Neo-Hookean second Piola-Kirchhoff stress S (3x3 row-major, Pa) for deformation gradient
- * X (3x3 row-major), the formula the kernel uses: S = mu J^-2/3 (I - tr C/3 C^-1) + K J (J-1) C^-1. */
+ * X (3x3 row-major) with J > 0.2, the formula the kernel uses there:
+ * S = mu J^-2/3 (I - tr C/3 C^-1) + K J (J-1) C^-1. */
 void pt_tled_pk2(const pt_tled_material *mat, const double X[9], double S[9]);
 
 /* ---- implicit solver: Newton on the same internal forces, CHOLMOD for the tangent ---- */
