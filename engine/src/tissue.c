@@ -98,12 +98,6 @@ int pt_tissue_inverted_elements(const pt_model *m, const pt_data *d, int i)
     const pt_tled_model *tl = &m->tissues->tissue[i].tled;
     const double *u = pt_tissue_displacement(m, d, i);
     int n = 0;
-    for (int e = 0; e < tl->nelem; e++) {
-        double X[9], g[4][3];
-        ptu_tled_element_F(tl, e, u, X, g);
-        double J = X[0] * (X[4] * X[8] - X[5] * X[7]) - X[1] * (X[3] * X[8] - X[5] * X[6]) +
-                   X[2] * (X[3] * X[7] - X[4] * X[6]);
-        n += !(J > tl->min_jacobian);
-    }
+    for (int e = 0; e < tl->nelem; e++) n += !(ptu_tled_element_J(tl, e, u) > tl->min_jacobian);
     return n;
 }

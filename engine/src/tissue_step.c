@@ -91,11 +91,7 @@ static int around_inverted(const pt_tled_model *tl, const double *u, int n)
 {
     for (int s = tl->slot_ptr[n]; s < tl->slot_ptr[n + 1]; s++) {
         int e = (tl->slot[s] / 3) % tl->nelem;
-        double X[9], g[4][3];
-        ptu_tled_element_F(tl, e, u, X, g);
-        double J = X[0] * (X[4] * X[8] - X[5] * X[7]) - X[1] * (X[3] * X[8] - X[5] * X[6]) +
-                   X[2] * (X[3] * X[7] - X[4] * X[6]);
-        if (!(J > tl->min_jacobian)) return 1;
+        if (!(ptu_tled_element_J(tl, e, u) > tl->min_jacobian)) return 1;
     }
     return 0;
 }

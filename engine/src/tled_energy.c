@@ -31,6 +31,13 @@ static double det3(const double X[9])
     return X[0] * (X[4] * X[8] - X[5] * X[7]) - X[1] * (X[3] * X[8] - X[5] * X[6]) + X[2] * (X[3] * X[7] - X[4] * X[6]);
 }
 
+double ptu_tled_element_J(const pt_tled_model *m, int e, const double *u)
+{
+    double X[9], g[4][3];
+    ptu_tled_element_F(m, e, u, X, g);
+    return det3(X);
+}
+
 void pt_tled_pk2(const pt_tled_material *mat, const double X[9], double S[9])
 {
     double C[9];

@@ -15,6 +15,9 @@ int ptu_tled_compile_bc(pt_tled_model *m, const pt_tled_def *def, char *err, siz
  * gradients g (4 x 3). */
 void ptu_tled_element_F(const pt_tled_model *m, int e, const double *u, double X[9], double g[4][3]);
 
+/* Volume ratio J = det F of element e at displacements u. */
+double ptu_tled_element_J(const pt_tled_model *m, int e, const double *u);
+
 /* The isochoric Neo-Hookean energy mu/2 (J^-2/3 I1 - 3) is singular at J = 0. Below this volume
  * ratio J^-2/3 is continued by its tangent line, so the energy stays C1 and its force bounded
  * through J = 0: an element crushed flat or through itself (between a fetal head and bone)

@@ -92,49 +92,47 @@ int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w
      * An inverted element does not fail the advance: retried from the same state, the tissue's
      * own motion would invert it again, every time. It pushes back out instead. */
 #pragma omp parallel if (m->nelem >= m->parallel_min_elems)
-    {
-        for (int k = 0; k < nsub; k++) {
-            ptu_tled_elements(m, s->u, w->fe, w->p_node, &bad, NULL);
-            if (bad) {
+    for (int k = 0; k < nsub; k++) {
+        ptu_tled_elements(m, s->u, w->fe, w->p_node, &bad, NULL);
+        if (bad) {
 #pragma omp master
-                fail_k = k;
-                break;
-            }
-            const int first = k == 0;
-            int mine = 0;
+            fail_k = k;
+            break;
+        }
+        const int first = k == 0;
+        int mine = 0;
 #pragma omp for schedule(static) nowait
-            for (int n = 0; n < m->nnode; n++) {
-                double f[3];
-                ptu_tled_gather(m, w->fe, n, f);
-                double *u = s->u + 3 * n, *up = s->u_prev + 3 * n, *fi = w->f_int + 3 * n;
-                double *gu = w->good_u + 3 * n, *gp = w->good_u_prev + 3 * n;
-                const double *r = m->load + 3 * n, *fx = s->f_ext + 3 * n, *dv = m->dvalue + 3 * n;
-                double am = A * m->inv_mass[n];
-                unsigned mask = m->dmask[n];
-                for (int i = 0; i < 3; i++) {
-                    if (first) {
-                        gu[i] = u[i];
-                        gp[i] = up[i];
-                        up[i] = u[i] - (u[i] - up[i]) * rescale;
-                    }
-                    fi[i] = f[i];
-                    double un = am * (ls * r[i] + fx[i] - f[i]) + B * u[i] + C * up[i];
-                    if (mask & (1u << i)) un = ls * dv[i];
-                    mine += !isfinite(un);
-                    up[i] = u[i];
-                    u[i] = un;
+        for (int n = 0; n < m->nnode; n++) {
+            double f[3];
+            ptu_tled_gather(m, w->fe, n, f);
+            double *u = s->u + 3 * n, *up = s->u_prev + 3 * n, *gu = w->good_u + 3 * n, *gp = w->good_u_prev + 3 * n,
+                   *fi = w->f_int + 3 * n;
+            const double *r = m->load + 3 * n, *fx = s->f_ext + 3 * n, *dv = m->dvalue + 3 * n;
+            double am = A * m->inv_mass[n];
+            unsigned mask = m->dmask[n];
+            for (int i = 0; i < 3; i++) {
+                if (first) {
+                    gu[i] = u[i];
+                    gp[i] = up[i];
+                    up[i] = u[i] - (u[i] - up[i]) * rescale;
                 }
+                fi[i] = f[i];
+                double un = am * (ls * r[i] + fx[i] - f[i]) + B * u[i] + C * up[i];
+                if (mask & (1u << i)) un = ls * dv[i];
+                mine += !isfinite(un);
+                up[i] = u[i];
+                u[i] = un;
             }
-            if (mine) {
+        }
+        if (mine) {
 #pragma omp atomic
-                blown += mine;
-            }
+            blown += mine;
+        }
 #pragma omp barrier
-            if (blown) {
+        if (blown) {
 #pragma omp master
-                fail_k = k;
-                break;
-            }
+            fail_k = k;
+            break;
         }
     }
     /* The good copy holds this advance's start once its first substep passed; after a bad first

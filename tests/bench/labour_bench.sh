@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
 # The default labour scene headless (partus run), at the coarse pelvic floor it ships with and at
 # the thesis's full resolution (19,008 tetrahedra, same 0.2 ms mass-scaled substep):
-#   labour.default.rtf             simulated seconds per wall second, first LABOUR_BENCH_SECONDS
-#   labour.default.rtf.t1          the same on one thread
-#   labour.full.rtf, .t1           the full-resolution pelvic floor
-#   labour.default.final_station_cm, labour.default.head_born_s (-1 while no head is born)
+#   labour.default.rtf             simulated seconds per wall second over the first
+#                                  LABOUR_BENCH_SECONDS (160: the head is born at 146 s)
+#   labour.default.head_born_s     when the head is born (-1 if not within them)
+#   labour.default.wall_to_head_born_s  wall seconds to it, at that run's mean rate
+#   labour.default.final_station_cm
+#   labour.default.rtf.t1          on one thread, the first quarter of them
+#   labour.full.rtf, .t1           the full-resolution pelvic floor, the first quarter
 set -euo pipefail
 build=${PARTUS_BUILD:-$PWD/build}
 root=${PARTUS_ROOT:-$PWD}
-seconds=${LABOUR_BENCH_SECONDS:-60}
+seconds=${LABOUR_BENCH_SECONDS:-160}
+short=$((seconds / 4))
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 sed 's/"resolution": "coarse"/"resolution": "full"/' "$root/assets/scenarios/labour-lot.json" >"$dir/full.json"
@@ -17,16 +21,17 @@ key() { # $1: summary.json, $2: dotted key prefix
 }
 PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "$root/assets/scenarios/labour-lot.json" --duration "$seconds" --out "$dir/d" >/dev/null
 key "$dir/d/summary.json" labour.default.rtf
-OMP_NUM_THREADS=1 PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "$root/assets/scenarios/labour-lot.json" --duration "$seconds" --out "$dir/d1" >/dev/null
+OMP_NUM_THREADS=1 PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "$root/assets/scenarios/labour-lot.json" --duration "$short" --out "$dir/d1" >/dev/null
 key "$dir/d1/summary.json" labour.default.rtf.t1
-/usr/bin/python3 - "$dir/d/events.json" <<'PY'
+/usr/bin/python3 - "$dir/d/events.json" "$dir/d/summary.json" <<'PY'
 import json, sys
 e = json.load(open(sys.argv[1]))
+rtf = json.load(open(sys.argv[2]))["real_time_factor"]
 print("labour.default.final_station_cm", e.get("final_station_cm", 0))
 born = [x["time_s"] for x in e["events"] if x["event"] == "head born"]
 print("labour.default.head_born_s", born[0] if born else -1)
+print("labour.default.wall_to_head_born_s", born[0] / rtf if born and rtf > 0 else -1)
 PY
-short=$((seconds / 4))
 PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "$dir/full.json" --duration "$short" --out "$dir/f" >/dev/null
 key "$dir/f/summary.json" labour.full.rtf
 OMP_NUM_THREADS=1 PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "$dir/full.json" --duration "$short" --out "$dir/f1" >/dev/null
