@@ -105,7 +105,8 @@ test('tissue_draws_what_arrived_before_its_mesh', () => {
 });
 
 // One second per update, 30 frames/s offered, frames arriving at 6/s, drawing within budget:
-// with the page's timer on time the link is slow; with it 300 ms late the page is.
+// with the page's timer on time the link is slow; with it late the page is, whether its timer is
+// over the budget that alone takes a rung (300 ms) or only late enough to miss frames (60 ms).
 function degrade(lagMs) {
   const did = [];
   const q = new QualityPolicy({ setPixelRatio: (r) => did.push(`ratio ${r}`), setSurfaceOnly: () => did.push('plain'),
@@ -122,6 +123,7 @@ function degrade(lagMs) {
 test('slow_frames_from_a_busy_page_lower_its_drawing_first', () => {
   eq(degrade(2), ['rate 6'], 'a page on time, frames arriving slowly');
   eq(degrade(300), ['ratio 0.5', 'plain', 'rate 6'], 'a page whose timer is late');
+  eq(degrade(60), ['ratio 0.5', 'plain', 'rate 6'], 'a page whose timer is a little late');
 });
 
 process.exit(failed ? 1 : 0);

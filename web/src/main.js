@@ -11,7 +11,7 @@ import { Timeline } from './timeline.js';
 import { Panel } from './panel.js';
 import { movementOf } from './cardinal.js';
 import { resolveQuantities, positionName, stationWords, metricIndex, LABOUR_SIGNS } from './quantities.js';
-import { QualityPolicy, SLOW_FRAMES_HZ, SETTLE_MS, LAG_BUDGET_MS } from './quality.js';
+import { QualityPolicy, SETTLE_MS, LAG_BUDGET_MS } from './quality.js';
 
 const PLOT_INTERVAL_MS = 200;
 const LAG_PROBE_MS = 100;
@@ -312,11 +312,10 @@ function adaptQuality(now) {
   lagTotal = 0; lagCount = 0;
   quality.update({ now, drawMs: settled ? state.drawMs : null, lagMs, fps: state.fps, frameHz: state.frameHz,
                    running: state.running, offeredHz: state.scene?.frame_rate_hz || 0, pixelRatio: view.pixelRatio });
-  const slow = state.running && state.frameHz > 0 && state.frameHz < SLOW_FRAMES_HZ;
-  const late = quality.lagMs > LAG_BUDGET_MS;
+  const late = quality.lagMs > LAG_BUDGET_MS || quality.cause === 'page';
   state.lowDetail = view.pixelRatio < Math.min(2, window.devicePixelRatio || 1);
   $('quality').textContent = [late ? `busy page: timers ${quality.lagMs.toFixed(0)} ms late` : '',
-    slow && !late ? `slow link: ${state.frameHz.toFixed(1)} frames/s` : '',
+    quality.cause === 'link' ? `slow link: ${state.frameHz.toFixed(1)} frames/s` : '',
     state.lowDetail ? 'reduced resolution' : '', quality.surfaceOnly ? 'tissues as plain surfaces' : '',
     quality.rateHz ? `frames limited to ${quality.rateHz}/s` : ''].filter(Boolean).join(', ');
 }

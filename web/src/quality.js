@@ -7,11 +7,13 @@
 //   tissues as plain surfaces (no displacement colours, no per-frame normals), then frames
 //   limited to the rate this page draws;
 //   frames arriving below SLOW_FRAMES_HZ from a server that offers more, to a page whose timer
-//   is on time: frames limited to the rate that arrives, so the server paces them instead of
-//   replacing them in its queue. A page too busy to read its socket sees slow frames too; that
-//   is its machine, not its link, and takes the first rungs.
+//   is on time (within LINK_LAG_MS): frames limited to the rate that arrives, so the server
+//   paces them instead of replacing them in its queue. A page too busy to read its socket sees
+//   slow frames too, with its timer late though drawing may be within budget; that is its
+//   machine, not its link, and takes the first rungs.
 export const DRAW_BUDGET_MS = 20;
 export const LAG_BUDGET_MS = 100;
+export const LINK_LAG_MS = 25;
 export const SLOW_FRAMES_HZ = 10;
 export const HOLD_MS = 2000;
 export const SETTLE_MS = 3000;     // drawing is not judged this long after the scene changed
@@ -25,6 +27,7 @@ export class QualityPolicy {
     this.draws = [];     // drawMs of the last seconds
     this.lags = [];      // lagMs of the last seconds
     this.lagMs = 0;      // their mean
+    this.cause = '';     // why frames arrive slowly: 'page', 'link' or '' (they do not)
     this.slowSince = 0;
     this.surfaceOnly = false;
     this.rateHz = 0;
@@ -44,9 +47,11 @@ export class QualityPolicy {
     const mean = (xs) => xs.reduce((s, x) => s + x, 0) / xs.length;
     this.lagMs = mean(this.lags);
     const late = this.lagMs > LAG_BUDGET_MS;
+    const slowFrames = m.running && m.frameHz > 0 && m.frameHz < SLOW_FRAMES_HZ && m.offeredHz > SLOW_FRAMES_HZ;
+    this.cause = !slowFrames ? '' : this.lagMs > LINK_LAG_MS ? 'page' : 'link';
     const held = this.draws.length >= HOLD_MS / 1000;
-    const busy = held && (mean(this.draws) > DRAW_BUDGET_MS || late);
-    const slow = !late && m.running && m.frameHz > 0 && m.frameHz < SLOW_FRAMES_HZ && m.offeredHz > SLOW_FRAMES_HZ;
+    const busy = held && (mean(this.draws) > DRAW_BUDGET_MS || late || this.cause === 'page');
+    const slow = this.cause === 'link';
     this.slowSince = slow ? this.slowSince || m.now : 0;
     if (busy) {
       this.draws = [];
