@@ -4,6 +4,7 @@
  * normal +y, symphysis at +z, left spine at +x), closed outward bones, the same measures from
  * the release GLB alone and from the 12k-triangle parts, and errors for a missing directory. */
 #include <jansson.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -123,7 +124,10 @@ static void vhf_from_glb_alone(void)
     CHECK(mkdtemp(tmpl) != NULL);
     snprintf(src, sizeof src, "%s/VH_F_Pelvis.glb", dir);
     snprintf(dst, sizeof dst, "%s/VH_F_Pelvis.glb", tmpl);
-    CHECK_EQ_INT(symlink(src, dst), 0);
+    /* the link lives in /tmp: it must name the mirror by an absolute path */
+    char real[PATH_MAX];
+    CHECK(realpath(src, real) != NULL);
+    CHECK_EQ_INT(symlink(real, dst), 0);
     pt_pelvis a, b;
     char err[256] = "";
     CHECK_EQ_INT(pt_anatomy_pelvis_vhf(tmpl, 0, &a, err, sizeof err), 0);
