@@ -53,6 +53,10 @@ int ptu_convex_misses_triangle(const pt_convex_pose *c, pt_vec3 a, pt_vec3 b, pt
 /* 1 when point p (placed frame) lies inside the shape (no margin); exact for every shape but
  * the hull, for which it answers 1 inside its bounding sphere. */
 int ptu_convex_may_contain(const pt_convex_pose *c, pt_vec3 p);
+/* Depth of point p (placed frame) inside the shape and the unit outward normal at its closest
+ * surface point: 1 inside, 0 outside, -1 where there is no closed form (a hull, or a margin);
+ * contact_shape_depth.c. */
+int ptu_convex_depth(const pt_convex_pose *c, pt_vec3 p, pt_vec3 *n, double *depth);
 /* Radius of a sphere about the body origin that holds the shape (m). */
 double ptu_convex_bound_radius(const pt_convex *s);
 /* Shapes that rest on several points at once: a box or hull on its corners, a capsule on its two

@@ -27,6 +27,8 @@ static int inside(const pt_tissue_body *b, const ccd_t *ccd, const pt_convex_pos
         if (v < lo[k] || v > hi[k]) return 0;
     }
     if (b->convex) {
+        int exact = ptu_convex_depth(cp, x, n, depth);
+        if (exact >= 0) return exact;
         if (!ptu_convex_may_contain(cp, x)) return 0;
         point_obj o = {x};
         ccd_real_t dep;

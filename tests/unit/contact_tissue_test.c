@@ -1,6 +1,7 @@
 /* Tissue node projection: nodes inside a sphere end on its surface, friction keeps or shortens
  * their slip as Coulomb's law says, the reaction on the body is minus the sum of m dx / dt^2,
- * and a closed mesh (the head's own shape) projects like the convex shape it tessellates. */
+ * an ellipsoid set symmetrically on a symmetric sheet moves it symmetrically, and a closed mesh
+ * (the head's own shape) projects like the convex shape it tessellates. */
 #include <string.h>
 
 #include "check.h"
@@ -84,6 +85,37 @@ static void friction_sticks_and_slips(void)
     CHECK_NEAR(xn[0], 0.01, 1e-12);
 }
 
+/* The head's ellipsoid, flexed about x and pressed 4 mm into the sheet, which is symmetric about
+ * x = 0: the nodes move to mirror images of each other, and the sheet gives the head no twist
+ * about the canal's axis (y) and no turn about z. libccd's MPR directions, used here before,
+ * put mirrored nodes 0.21 mm from each other's mirror images and gave the head 0.009 N m about y
+ * and 0.059 N m about z (0.45 N m about x). The midline nodes' closest points are nearly two
+ * (the head is narrowest across), which sets the tolerance. */
+static void mirrored_nodes_move_to_mirrored_places(void)
+{
+    sheet();
+    for (int k = 0; k < NN; k++) mass[k] = 2e-4;
+    pt_convex e = {.type = PTT_CONVEX_ELLIPSOID, .size = {0.047, 0.0575, 0.0475}};
+    pt_quat q = ptu_q_axis_angle(ptu_v3(1, 0, 0), 0.6);
+    pt_vec3 c = ptu_v3(0, 0.0475 - 0.004, 0.001);
+    pt_tissue_body b = {&e, NULL, NULL, NULL, c, q, {c, {0, 0, 0}, {0, 0, 0}}};
+    pt_tissue_contact_params p = {0};
+    pt_wrench w = {{0, 0, 0}, {0, 0, 0}};
+    int n = ptu_tissue_project(&p, &b, NN, x, xp, mass, fixed, 1e-3, &w);
+    CHECK(n > 10);
+    double worst = 0;
+    for (int l = 0; l < 3; l++)
+        for (int i = 0; i < NX; i++)
+            for (int j = 0; j < NX; j++) {
+                const double *a = x + 3 * ((l * NX + i) * NX + j), *m = x + 3 * ((l * NX + NX - 1 - i) * NX + j);
+                worst = fmax(worst, ptu_v3_norm(ptu_v3_sub(ptu_v3(a[0], a[1], a[2]), ptu_v3(-m[0], m[1], m[2]))));
+            }
+    CHECK_MSG(worst < 1e-8, "mirrored nodes %g m from mirror images", worst);
+    double scale = ptu_v3_norm(w.force) * 0.05;
+    CHECK_MSG(fabs(w.torque.y) < 1e-9 * scale && fabs(w.torque.z) < 1e-9 * scale, "torque %g %g %g N m", w.torque.x,
+              w.torque.y, w.torque.z);
+}
+
 /* The head's own mesh against the ellipsoid it tessellates: the same nodes are projected, to
  * places that agree within the tessellation's sag. */
 static void mesh_body_matches_convex(void)
@@ -163,4 +195,4 @@ static void distance_field_of_sphere(void)
 }
 
 CHECK_MAIN("contact_tissue", CASE(sphere_pushes_nodes_to_its_surface), CASE(friction_sticks_and_slips),
-           CASE(mesh_body_matches_convex), CASE(distance_field_of_sphere))
+           CASE(mirrored_nodes_move_to_mirrored_places), CASE(mesh_body_matches_convex), CASE(distance_field_of_sphere))

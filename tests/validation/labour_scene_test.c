@@ -105,13 +105,13 @@ static void head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outco
 /* The half-trunk scene (thesis 4.3.4) as shipped, until its trunk is delivered: the head
  * descends, engages, flexes and is born, and the trunk follows it through the canal and out.
  * The thesis could not deliver a trunk. The trunk's centre stays within 7 cm of the inlet axis on
- * its way out (4.1 cm at most in the shipped scene): it goes through the canal, not round the
+ * its way out (4.0 cm at most in the shipped scene): it goes through the canal, not round the
  * outside of the pelvis, where a trunk that tipped back behind the sacrum was 17 cm from it (the
- * expulsion event refuses that too). A few steps are refused, each one in which the fetus pushed a
- * levator element through itself and stopped for it (6 in the shipped scene). The bound of 20
+ * expulsion event refuses that too). A scene may refuse a few steps, each one in which the fetus
+ * pushed a levator element through itself and stopped for it (none here). The bound of 20
  * guards against a scene that refuses every step: at this friction labour-op-nm01 did so from
  * 108 s while an element that the tissue's own motion had inverted could not push back out. The
- * coarse levator's most stretched element stays below 8 (6.8 here; 3.3 is what MRI-based models
+ * coarse levator's most stretched element stays below 8 (5.6 here; 3.3 is what MRI-based models
  * give for the most stretched muscle, Lien et al. 2004); the bound guards against the failure the
  * ROT scene had while the sheet's coccygeal end was held to the coccyx: a stretch of 14, an
  * inverted element and every step rolled back from 128 s. The head does not rotate: the thesis's
