@@ -1,5 +1,5 @@
-/* The default labour scene (assets/scenarios/labour-lot.json) over its first 40 s, and the
- * half-trunk scene until its trunk is delivered. The default scene over its first 40 s: the head
+/* The default labour scene (assets/scenarios/labour-lot.json) over its first 40 s, LOT against
+ * its mirror image ROT, and the half-trunk scene until its trunk is delivered. The default scene over its first 40 s: the head
  * descends into the pelvis, engages and presses on the pelvic floor, which carries part of the
  * expulsion force and stretches; nothing is rolled back. And the mass scaling it uses to step
  * the levator ani at 0.2 ms is checked against a reference run at half that step (a quarter of
@@ -7,6 +7,7 @@
  * the same order, event times within 10%, final rotation within 10 degrees, and here also the
  * final station within 3 mm (the added mass the head carries off the levator slows it a little:
  * about 2 mm of the 2 cm it has gone below the spines by 40 s). */
+#include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -155,5 +156,72 @@ static void half_trunk_is_delivered(void)
     pt_model_free(m);
 }
 
+/* The default scene in the given position, with the fetus free to turn: the rotational damping
+ * of head and trunk at 0.03 N m s/deg (the scene's 3 allows no turn at all) and the trunk held
+ * upright by a pelvis-to-trunk bushing, free in twist, that the head's birth releases (4.3.3). */
+static pt_model *free_to_turn(const char *position)
+{
+    json_error_t je;
+    json_t *s = json_load_file("assets/scenarios/labour-lot.json", 0, &je);
+    CHECK_MSG(s != NULL, "%s", je.text);
+    if (!s) return NULL;
+    size_t i;
+    json_t *b, *trunk_pos = NULL;
+    json_array_foreach(json_object_get(s, "bodies"), i, b) {
+        const char *name = json_string_value(json_object_get(b, "name"));
+        if (strcmp(name, "head") && strcmp(name, "trunk")) continue;
+        json_object_set_new(b, "rotational_damping_nms_per_deg", json_real(0.03));
+        if (!strcmp(name, "trunk")) trunk_pos = json_object_get(b, "position_m");
+    }
+    json_t *upright = json_pack("{s:s, s:s, s:s, s:O, s:i, s:i, s:i, s:i, s:i, s:i, s:i, s:s}", "name", "trunk_upright",
+                                "parent", "pelvis", "child", "trunk", "parent_anchor_m", trunk_pos,
+                                "k_compression_n_per_m", 0, "k_tension_n_per_m", 0, "k_shear_n_per_m", 0,
+                                "k_flexion_nm_per_deg", 1, "k_extension_nm_per_deg", 1, "k_lateral_nm_per_deg", 1,
+                                "k_axial_nm_per_deg", 0, "release_on", "head born");
+    json_array_append_new(json_object_get(s, "bushings"), upright);
+    json_object_set_new(json_object_get(s, "labour"), "fetal_position", json_string(position));
+    char *text = json_dumps(s, 0);
+    pt_model *m = scene_compile(text);
+    free(text);
+    json_decref(s);
+    return m;
+}
+
+/* LOT and ROT are mirror images of each other in a pelvis and levator that are symmetric (to
+ * 0.7 mm), so with the fetus free to turn their rotations must mirror each other (LOT's r is
+ * ROT's 180 - r) and their stations agree. Over the first 56 s the head descends onto the
+ * levator and presses into it. Here they agree to 0.15 degrees and 0.4 mm. While the tissue
+ * contact pushed nodes out of the head along libccd's MPR directions, which are not mirror
+ * images for mirrored nodes, ROT had turned to 227 degrees by then and LOT 77 degrees away from
+ * its mirror image. */
+static void lot_and_rot_run_as_mirror_images(void)
+{
+    pt_model *lot = free_to_turn("LOT"), *rot = free_to_turn("ROT");
+    if (!lot || !rot) return;
+    pt_data *a = pt_data_create(lot), *b = pt_data_create(rot);
+    double worst_rot = 0, worst_station = 0, lot_station = 0, rot_rotation = 0;
+    long n = (long)(56 / lot->dt + 0.5);
+    for (long i = 0; i < n; i++) {
+        pt_step(lot, a);
+        pt_step(rot, b);
+        if (i % 100) continue;
+        pt_labour_metrics ma, mb;
+        pt_labour_metrics_of(lot, a, &ma);
+        pt_labour_metrics_of(rot, b, &mb);
+        worst_rot = fmax(worst_rot, fabs(ma.rotation_deg - (180 - mb.rotation_deg)));
+        worst_station = fmax(worst_station, fabs(ma.station_cm - mb.station_cm));
+        lot_station = ma.station_cm, rot_rotation = mb.rotation_deg;
+    }
+    printf("LOT and ROT free to turn: rotations mirror within %.2f deg, stations agree within %.2f cm (LOT at "
+           "%+.1f cm, ROT at %.1f deg after 56 s)\n", worst_rot, worst_station, lot_station, rot_rotation);
+    CHECK(lot_station > 3.0); /* on the levator */
+    CHECK(worst_rot < 2.0);
+    CHECK(worst_station < 0.2);
+    pt_data_free(a);
+    pt_data_free(b);
+    pt_model_free(lot);
+    pt_model_free(rot);
+}
+
 CHECK_MAIN("labour_scene", CASE(head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outcome),
-           CASE(half_trunk_is_delivered))
+           CASE(lot_and_rot_run_as_mirror_images), CASE(half_trunk_is_delivered))
