@@ -2,7 +2,7 @@
 # The default labour scene headless (partus run), at the coarse pelvic floor it ships with and at
 # the thesis's full resolution (19,008 tetrahedra, same 0.2 ms mass-scaled substep):
 #   labour.default.rtf             simulated seconds per wall second over the first
-#                                  LABOUR_BENCH_SECONDS (160: the head is born at 146 s)
+#                                  LABOUR_BENCH_SECONDS (160: the head is born at 125 s)
 #   labour.default.head_born_s     when the head is born (-1 if not within them)
 #   labour.default.wall_to_head_born_s  wall seconds to it, at that run's mean rate
 #   labour.default.final_station_cm
