@@ -211,9 +211,12 @@ int ptu_convex_misses_triangle(const pt_convex_pose *c, pt_vec3 a, pt_vec3 b, pt
 
 int ptu_convex_may_contain(const pt_convex_pose *c, pt_vec3 p)
 {
-    const pt_convex *s = c->shape;
+    return ptu_convex_may_contain_local(c->shape, ptu_q_unrotate(c->quat, ptu_v3_sub(p, c->pos)));
+}
+
+int ptu_convex_may_contain_local(const pt_convex *s, pt_vec3 l)
+{
     const double *z = s->size;
-    pt_vec3 l = ptu_q_unrotate(c->quat, ptu_v3_sub(p, c->pos));
     switch (s->type) {
     case PTT_CONVEX_SPHERE: return ptu_v3_dot(l, l) < z[0] * z[0];
     case PTT_CONVEX_ELLIPSOID: {

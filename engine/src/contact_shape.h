@@ -53,6 +53,8 @@ int ptu_convex_misses_triangle(const pt_convex_pose *c, pt_vec3 a, pt_vec3 b, pt
 /* 1 when point p (placed frame) lies inside the shape (no margin); exact for every shape but
  * the hull, for which it answers 1 inside its bounding sphere. */
 int ptu_convex_may_contain(const pt_convex_pose *c, pt_vec3 p);
+/* The same for point l in the shape's body frame. */
+int ptu_convex_may_contain_local(const pt_convex *s, pt_vec3 l);
 /* Depth of point p (placed frame) inside the shape and the unit outward normal at its closest
  * surface point: 1 inside, 0 outside, -1 where there is no closed form (a hull, or a margin);
  * contact_shape_depth.c. */

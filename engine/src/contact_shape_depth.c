@@ -44,8 +44,8 @@ int ptu_convex_depth(const pt_convex_pose *c, pt_vec3 p, pt_vec3 *n, double *dep
     const pt_convex *s = c->shape;
     const double *z = s->size;
     if (c->margin > 0 || s->type == PTT_CONVEX_HULL) return -1;
-    if (!ptu_convex_may_contain(c, p)) return 0;
     pt_vec3 l = ptu_q_unrotate(c->quat, ptu_v3_sub(p, c->pos)), out;
+    if (!ptu_convex_may_contain_local(s, l)) return 0;
     double d;
     switch (s->type) {
     case PTT_CONVEX_SPHERE:
