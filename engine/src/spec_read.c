@@ -148,6 +148,19 @@ int spec_string(json_t *obj, const char *key, const char *path, const char *def,
     return 1;
 }
 
+int spec_choice(json_t *obj, const char *key, const char *path, const char *const *names, int def, const char *what,
+                const char *choices, spec_errors *e)
+{
+    char s[64];
+    if (spec_string(obj, key, path, names[def], 0, s, sizeof s, e) < 0) return def;
+    for (int i = 0; names[i]; i++)
+        if (strcmp(s, names[i]) == 0) return i;
+    char p[256];
+    spec_path_key(p, sizeof p, path, key);
+    spec_errorf(e, p, "'%s' is not %s; use %s", s, what, choices);
+    return def;
+}
+
 void spec_unknown_keys(json_t *obj, const char *path, const char *const *known, spec_errors *e)
 {
     const char *key;

@@ -30,6 +30,10 @@ int spec_vec3(json_t *obj, const char *key, const char *path, const char *unit, 
 int spec_bool(json_t *obj, const char *key, const char *path, int def, int *out, spec_errors *e);
 int spec_string(json_t *obj, const char *key, const char *path, const char *def, int required,
                 char *out, size_t outsz, spec_errors *e);
+/* A string that must be one of the NULL-terminated names: its index, names[def] when absent;
+ * otherwise "'x' is not <what>; use <choices>" and def. */
+int spec_choice(json_t *obj, const char *key, const char *path, const char *const *names, int def, const char *what,
+                const char *choices, spec_errors *e);
 
 /* Reports every key of obj not in the NULL-terminated list known (a typo would otherwise
  * silently fall back to a default). */

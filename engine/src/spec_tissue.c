@@ -10,7 +10,7 @@
 #include "partus/anatomy_tissue.h"
 
 static const char *const tissue_keys[] = {"name", "mesh", "box", "anatomy", "density_kg_m3", "bulk_pa", "shear_pa",
-                                          "damping_per_s", "element", "safety", "target_dt_s", "fix_plane", "fix_surface",
+                                          "damping_per_s", "element", "safety", "target_dt_s", "mass_scaling", "fix_plane", "fix_surface",
                                           "fix_distance_m", "friction", "contact_bodies", NULL};
 static const char *const box_keys[] = {"lo_m", "hi_m", "cells", "split", NULL};
 static const char *const plane_keys[] = {"normal", "offset_m", NULL};
@@ -118,18 +118,16 @@ void spec_read_tissue(json_t *o, const char *path, spec_tissue *t, spec_errors *
     spec_number(o, "bulk_pa", path, "Pa", 1, 1e11, d.material.bulk, 0, &t->material.bulk, e);
     spec_number(o, "shear_pa", path, "Pa", 1, 1e10, d.material.shear, 0, &t->material.shear, e);
     spec_number(o, "damping_per_s", path, "1/s", 0, 1e4, 0, 0, &t->damping, e);
-    char element[16];
-    t->element = PTT_TLED_LINEAR;
-    if (spec_string(o, "element", path, "linear", 0, element, sizeof element, e) >= 0) {
-        if (strcmp(element, "anp") == 0) t->element = PTT_TLED_ANP;
-        else if (strcmp(element, "linear") != 0) {
-            spec_path_key(p, sizeof p, path, "element");
-            spec_errorf(e, p, "'%s' is not an element; use linear (the standard tetrahedron) or anp (average nodal "
-                        "pressure, for nearly incompressible tissue)", element);
-        }
-    }
+    static const char *const elements[] = {"linear", "anp", NULL};
+    t->element = (ptt_tled_element)spec_choice(o, "element", path, elements, PTT_TLED_LINEAR, "an element",
+                                               "linear (the standard tetrahedron) or anp (average nodal pressure, for "
+                                               "nearly incompressible tissue)", e);
     spec_number(o, "safety", path, "(fraction of the stable step)", 0.01, 1, d.safety, 0, &t->safety, e);
     spec_number(o, "target_dt_s", path, "s", 0, 1, 0, 0, &t->target_dt, e);
+    static const char *const scalings[] = {"uniform", "selective", NULL};
+    t->mass_scaling = (ptt_tled_mass_scaling)spec_choice(o, "mass_scaling", path, scalings, PTT_TLED_MASS_UNIFORM,
+                                                         "a mass scaling", "uniform (one density factor) or selective "
+                                                         "(each element as much as it needs)", e);
     json_t *plane = json_object_get(o, "fix_plane");
     if (plane) {
         spec_path_key(p, sizeof p, path, "fix_plane");
@@ -190,6 +188,7 @@ int tissue_build(const spec_tissue *t, pt_tetmesh *mesh, pt_tled_model *m, char 
     def.element = t->element;
     def.safety = t->safety;
     def.target_dt = t->target_dt;
+    def.mass_scaling = t->mass_scaling;
     int *fixed = malloc(((size_t)mesh->nnode + (size_t)nattached + 1) * sizeof *fixed);
     pt_surfmesh surf = {0, 0, NULL, NULL};
     if (!fixed) {

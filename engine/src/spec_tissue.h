@@ -3,7 +3,7 @@
  *   {"name": "pelvic_floor", "mesh": "assets/pf.msh"     (or "box" or "anatomy", below),
  *    "density_kg_m3": 1000, "bulk_pa": 1e6, "shear_pa": 66e3, "damping_per_s": 0,
  *    "element": "linear" | "anp",                                the tetrahedron (below)
- *    "safety": 0.9, "target_dt_s": 0,
+ *    "safety": 0.9, "target_dt_s": 0, "mass_scaling": "uniform" | "selective",
  *    "fix_plane": {"normal": [0, 1, 0], "offset_m": 0},          nodes with n . x <= offset
  *    "fix_surface": "bone.stl", "fix_distance_m": 0.002,        nodes near a bone surface
  *    "friction": 0.1, "contact_bodies": ["head", "trunk"]}       tissue-body contact
@@ -46,6 +46,7 @@ typedef struct {
     ptt_tled_element element;
     double safety;
     double target_dt;      /* s, 0: no mass scaling */
+    ptt_tled_mass_scaling mass_scaling;
     int has_fix_plane;
     double fix_normal[3];  /* unit */
     double fix_offset;     /* m */

@@ -88,6 +88,11 @@ static int check_def(const pt_tled_def *d, char *err, size_t errsz)
         ptu_tled_errf(err, errsz, "tled: target_dt %g s must be in [0, 10)", d->target_dt);
         return -1;
     }
+    if (d->mass_scaling != PTT_TLED_MASS_UNIFORM && d->mass_scaling != PTT_TLED_MASS_SELECTIVE) {
+        ptu_tled_errf(err, errsz, "tled: mass scaling %d is neither uniform (%d) nor selective (%d)", (int)d->mass_scaling,
+                      PTT_TLED_MASS_UNIFORM, PTT_TLED_MASS_SELECTIVE);
+        return -1;
+    }
     if (d->parallel_min_elems < 0) {
         ptu_tled_errf(err, errsz, "tled: parallel_min_elems %d must be non-negative", d->parallel_min_elems);
         return -1;
@@ -130,13 +135,18 @@ static void element_geometry(const pt_tetmesh *mesh, int e, double g[3][3], doub
 /* Central differences are stable for h <= 2 / omega_max, and omega_max of the mesh is at most the
  * largest element frequency (Irons' bound). Each element's comes from power iteration on
  * M_e^-1 K_e with the tangent at rest and the unscaled lumped masses. */
-static double element_bound(const pt_tled_model *m)
+/* Each element's largest squared frequency at rest with its own lumped masses rho V / 4, into
+ * w2 (nelem), and the largest of them. Element by element (the element eigenvalue inequality)
+ * the whole mesh's largest frequency is at most the largest element's, so 2 / sqrt of the
+ * result is a guaranteed stability limit, and so is each element's with masses it adds. */
+static double element_frequencies(const pt_tled_model *m, double *w2)
 {
     double wmax2 = 0;
     double *u0 = calloc((size_t)m->nnode * 3, sizeof *u0);
     if (!u0) return 0;
     for (int e = 0; e < m->nelem; e++) {
         double K[144], v[12], w[12], lam = 0;
+        w2[e] = 0;
         if (pt_tled_element_tangent(m, e, u0, K) != 0) continue;
         for (int k = 0; k < 12; k++) v[k] = (k % 2 ? 1.0 : -1.0) + 0.1 * k;
         for (int it = 0; it < 40; it++) {
@@ -153,10 +163,36 @@ static double element_bound(const pt_tled_model *m)
             if (!(nw > 0)) break;
             for (int p = 0; p < 12; p++) v[p] = w[p] / nw;
         }
-        wmax2 = fmax(wmax2, lam / (m->material.density * m->vol[e] / 4.0));
+        w2[e] = lam / (m->material.density * m->vol[e] / 4.0);
+        wmax2 = fmax(wmax2, w2[e]);
     }
     free(u0);
-    return 2.0 / sqrt(wmax2);
+    return wmax2;
+}
+
+/* Adds mass so that the substep reaches def->target_dt: one density factor for all, or for
+ * each element the factor (at least 1) that brings its own frequency, with its share of the
+ * nodal masses, to the target. Sets dt_stable and mass_scale; m->mass holds rho V / 4 sums. */
+static void scale_masses(pt_tled_model *m, const pt_tled_def *def, const double *w2)
+{
+    m->mass_scale = 1.0;
+    if (!(def->target_dt > m->dt_stable)) return;
+    double physical = 0, scaled = 0;
+    for (int n = 0; n < m->nnode; n++) physical += m->mass[n];
+    if (def->mass_scaling == PTT_TLED_MASS_SELECTIVE) {
+        const double half = def->target_dt / (2.0 * def->safety), rho = m->material.density;
+        for (int n = 0; n < m->nnode; n++) m->mass[n] = 0;
+        for (int e = 0; e < m->nelem; e++) {
+            double q = fmax(1.0, w2[e] * half * half) * rho * m->vol[e] / 4.0;
+            for (int a = 0; a < 4; a++) m->mass[m->elem[a * m->nelem + e]] += q;
+        }
+    } else {
+        double f = (def->target_dt / m->dt_stable) * (def->target_dt / m->dt_stable);
+        for (int n = 0; n < m->nnode; n++) m->mass[n] *= f;
+    }
+    for (int n = 0; n < m->nnode; n++) scaled += m->mass[n];
+    m->mass_scale = scaled / physical;
+    m->dt_stable = def->target_dt;
 }
 
 int pt_tled_compile(const pt_tetmesh *mesh, const pt_tled_def *def, pt_tled_model *out, char *err, size_t errsz)
@@ -202,27 +238,34 @@ int pt_tled_compile(const pt_tetmesh *mesh, const pt_tled_def *def, pt_tled_mode
     const pt_tled_material *mt = &def->material;
     m->wave_speed = sqrt((mt->bulk + 4.0 * mt->shear / 3.0) / mt->density);
     m->min_altitude = min_alt;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int n = 0; n < m->nnode; n++)
+        for (int i = 0; i < 3; i++) lo[i] = fmin(lo[i], m->x0[3 * n + i]), hi[i] = fmax(hi[i], m->x0[3 * n + i]);
+    m->max_displacement = 10.0 * sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                      (hi[2] - lo[2]) * (hi[2] - lo[2]));
     m->dt_critical = min_alt / m->wave_speed;
     /* Also a bound for the average nodal pressure element: at rest its nodal volumetric energy,
      * sum V_n K/2 (sum_e w_ne (J_e - 1))^2 with weights w_ne summing to 1, is at most the
      * elements' sum V_e K/2 (J_e - 1)^2 (Jensen), so its stiffness and frequencies are lower. */
-    m->dt_bound = element_bound(m);
-    m->dt_stable = def->safety * m->dt_bound;
-    m->mass_scale = 1.0;
-    /* The critical step grows with the square root of the density. */
-    if (def->target_dt > m->dt_stable) {
-        m->mass_scale = (def->target_dt / m->dt_stable) * (def->target_dt / m->dt_stable);
-        m->dt_stable = def->target_dt;
-    }
     for (int n = 0; n < m->nnode; n++) {
         if (!(m->mass[n] > 0)) {
             ptu_tled_errf(err, errsz, "tled: node %d belongs to no element", n);
             pt_tled_model_free(m);
             return -1;
         }
-        m->mass[n] *= m->mass_scale;
-        m->inv_mass[n] = 1.0 / m->mass[n];
     }
+    double *w2 = malloc((size_t)ne * sizeof *w2);
+    if (!w2) {
+        pt_tled_model_free(m);
+        ptu_tled_errf(err, errsz, "tled: out of memory");
+        return -1;
+    }
+    double wmax2 = element_frequencies(m, w2);
+    m->dt_bound = 2.0 / sqrt(wmax2);
+    m->dt_stable = def->safety * m->dt_bound;
+    scale_masses(m, def, w2);
+    free(w2);
+    for (int n = 0; n < m->nnode; n++) m->inv_mass[n] = 1.0 / m->mass[n];
     /* Slots in element order per node: the gather sums them in this fixed order. */
     for (int k = 0; k < 4 * ne; k++) m->slot_ptr[mesh->elem[k] + 1]++;
     for (int n = 0; n < m->nnode; n++) m->slot_ptr[n + 1] += m->slot_ptr[n];

@@ -84,6 +84,7 @@ int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w
     /* The velocity (u - u_prev)/h is kept when the substep changes. */
     double rescale = s->h > 0 ? h / s->h : 1.0;
     double ls = s->load_scale;
+    const double max_u = m->max_displacement;
     const double h0 = s->h, t0 = s->time;
     const long steps0 = s->steps;
     int bad = 0, blown = 0, fail_k = -1;
@@ -119,7 +120,7 @@ int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w
                 fi[i] = f[i];
                 double un = am * (ls * r[i] + fx[i] - f[i]) + B * u[i] + C * up[i];
                 if (mask & (1u << i)) un = ls * dv[i];
-                mine += !isfinite(un);
+                mine += !(fabs(un) <= max_u);
                 up[i] = u[i];
                 u[i] = un;
             }

@@ -117,5 +117,32 @@ static void element_choice(void)
     }
 }
 
+/* "mass_scaling" picks how target_dt_s is reached: a bad name is refused with the choices;
+ * "selective" reaches the same substep with less added mass than "uniform" on a mesh whose
+ * elements differ in size (the generated box's cells are 2 cm by 1 cm). */
+static void mass_scaling_choice(void)
+{
+    CHECK(parse("{\"bodies\": [" BALL "], \"tissues\": [{\"name\": \"pf\", " BOX ", \"mass_scaling\": \"lumped\"}]}") ==
+          NULL);
+    CHECK_MSG(contains(err, "tissues[0].mass_scaling: 'lumped' is not a mass scaling; use uniform"), "%s", err);
+    double scale[2], substep[2];
+    const char *names[2] = {"uniform", "selective"};
+    for (int k = 0; k < 2; k++) {
+        char json[1024];
+        snprintf(json, sizeof json,
+                 "{\"bodies\": [" BALL "], \"tissues\": [{\"name\": \"pf\", " BOX
+                 ", \"target_dt_s\": 0.001, \"mass_scaling\": \"%s\"}]}", names[k]);
+        pt_model *m = scene_compile(json);
+        if (!m) return;
+        pt_tissue_info ti;
+        pt_tissue_get(m, 0, &ti);
+        scale[k] = ti.mass_scale, substep[k] = ti.dt_substep;
+        pt_model_free(m);
+    }
+    CHECK_REL(substep[0], 0.001, 1e-12);
+    CHECK_REL(substep[1], 0.001, 1e-12);
+    CHECK_MSG(scale[1] > 1 && scale[1] < scale[0], "selective %g, uniform %g", scale[1], scale[0]);
+}
+
 CHECK_MAIN("tissue_spec", CASE(section_errors_name_their_paths), CASE(build_errors_name_the_tissue),
-           CASE(runtime_parameters_and_info), CASE(element_choice))
+           CASE(runtime_parameters_and_info), CASE(element_choice), CASE(mass_scaling_choice))

@@ -414,6 +414,38 @@ static void a_non_finite_value_rolls_back(void)
     pt_tetmesh_free(&mesh);
 }
 
+/* An explicit step beyond the stable one grows through finite values before it overflows: the
+ * block's physical masses stepped at three times their stable substep. The advance in which a
+ * node passes max_displacement (ten times the mesh's extent) is rolled back like a non-finite
+ * one, so the state kept is the last one before it, still finite and within that bound. */
+static void a_runaway_rolls_back(void)
+{
+    pt_tetmesh mesh;
+    pt_tled_model m;
+    loaded_block(&mesh, &m, 1);
+    CHECK_MSG(m.max_displacement > 10.0 && m.max_displacement < 12.0, "%g m (the block's diagonal is 1.15 m)",
+              m.max_displacement);
+    pt_tled_state s;
+    pt_tled_scratch w;
+    CHECK(pt_tled_state_init(&m, &s) == 0);
+    CHECK(pt_tled_scratch_init(&m, &w, &s) == 0);
+    const double h = 3 * m.dt_stable;
+    m.dt_stable = h;
+    int n3 = 3 * m.nnode, k = 0, rc = 0;
+    for (; k < 100000 && rc == 0; k++) rc = pt_tled_advance(&m, &s, &w, h);
+    CHECK_EQ_INT(rc, 1);
+    double umax = 0;
+    for (int i = 0; i < n3; i++) umax = fmax(umax, fabs(s.u[i]));
+    printf("runaway caught after %d substeps; largest displacement kept %g m\n", k, umax);
+    CHECK(all_finite(s.u, n3));
+    CHECK(umax <= m.max_displacement);
+    CHECK_EQ_INT(s.warnings, 1);
+    pt_tled_scratch_free(&w);
+    pt_tled_state_free(&s);
+    pt_tled_model_free(&m);
+    pt_tetmesh_free(&mesh);
+}
+
 static void mass_scaling_reports_factor(void)
 {
     pt_tetmesh mesh = box(4, 2, 2, PTT_SPLIT6);
@@ -433,6 +465,78 @@ static void mass_scaling_reports_factor(void)
     CHECK_NEAR(m.mass_scale, 1.0, 0);
     pt_tled_model_free(&m);
     pt_tled_model_free(&m0);
+    pt_tetmesh_free(&mesh);
+}
+
+/* Free vibration of m from a small smooth displacement, undamped, for nsub substeps of h:
+ * the largest displacement over the run relative to the starting one (inf when it blew up). */
+static double vibration_growth(pt_tled_model *m, double h, int nsub)
+{
+    pt_tled_state s;
+    pt_tled_scratch w;
+    CHECK(pt_tled_state_init(m, &s) == 0);
+    CHECK(pt_tled_scratch_init(m, &w, &s) == 0);
+    double u0 = 0, umax = 0;
+    for (int n = 0; n < m->nnode; n++) {
+        const double *x = m->x0 + 3 * n;
+        s.u[3 * n + 1] = s.u_prev[3 * n + 1] = 1e-4 * sin(3.0 * x[0] + 1.0) * cos(5.0 * x[1] + 7.0 * x[2]);
+        u0 = fmax(u0, fabs(s.u[3 * n + 1]));
+    }
+    /* Stepped one substep at a time at h, whatever m->dt_stable says. */
+    const double stable = m->dt_stable;
+    m->dt_stable = h;
+    for (int k = 0; k < nsub && isfinite(umax); k++) {
+        if (pt_tled_advance(m, &s, &w, h) != 0) umax = INFINITY;
+        for (int i = 0; i < 3 * m->nnode && isfinite(umax); i++) umax = fmax(umax, fabs(s.u[i]));
+        if (umax > 1e6 * u0) umax = INFINITY;
+    }
+    m->dt_stable = stable;
+    pt_tled_scratch_free(&w);
+    pt_tled_state_free(&s);
+    return umax / u0;
+}
+
+/* A box whose last layer of cells is squeezed to a fifth of its width: its elements alone set
+ * the stable step. Asked for twice that step, uniform scaling makes every node four times as
+ * heavy; selective scaling adds mass only to the squeezed elements, so nodes away from them
+ * keep their physical mass, the mesh as a whole is lighter, and it is still stable at the
+ * target: undamped free vibration stays bounded over 4000 substeps. The same mesh with its
+ * physical masses at that step blows up, so the bound is what keeps it stable. */
+static void selective_mass_scaling_adds_mass_where_needed(void)
+{
+    pt_tetmesh mesh = box(8, 2, 2, PTT_SPLIT5);
+    for (int n = 0; n < mesh.nnode; n++)
+        if (mesh.node[3 * n] > 0.9) mesh.node[3 * n] = 0.875 + 0.2 * (mesh.node[3 * n] - 0.875);
+    pt_tled_def def = pt_tled_default_def();
+    pt_tled_model m0, mu, ms;
+    char err[256];
+    CHECK_MSG(pt_tled_compile(&mesh, &def, &m0, err, sizeof err) == 0, "%s", err);
+    def.target_dt = 2 * m0.dt_stable;
+    CHECK(pt_tled_compile(&mesh, &def, &mu, err, sizeof err) == 0);
+    def.mass_scaling = PTT_TLED_MASS_SELECTIVE;
+    CHECK(pt_tled_compile(&mesh, &def, &ms, err, sizeof err) == 0);
+    CHECK_REL(mu.mass_scale, 4.0, 1e-12);
+    CHECK_REL(ms.dt_stable, def.target_dt, 1e-15);
+    printf("selective mass scaling: %.3f times the physical mass (uniform: %.3f)\n", ms.mass_scale, mu.mass_scale);
+    CHECK(ms.mass_scale > 1.0 && ms.mass_scale < 0.5 * mu.mass_scale);
+    int far = 0, heavier = 0;
+    for (int n = 0; n < mesh.nnode; n++) {
+        double x = mesh.node[3 * n], r = ms.mass[n] / m0.mass[n];
+        if (x < 0.7) {
+            far++;
+            CHECK_REL(r, 1.0, 1e-12);
+        }
+        if (x > 0.89) heavier += r > 1.5;
+    }
+    CHECK(far > 0 && heavier > 0);
+    double g = vibration_growth(&ms, ms.dt_stable, 4000);
+    printf("free vibration at the target step: selective %.2f times the start, physical masses %g\n", g,
+           vibration_growth(&m0, ms.dt_stable, 4000));
+    CHECK(g < 10);
+    CHECK(!isfinite(vibration_growth(&m0, ms.dt_stable, 4000)));
+    pt_tled_model_free(&m0);
+    pt_tled_model_free(&mu);
+    pt_tled_model_free(&ms);
     pt_tetmesh_free(&mesh);
 }
 
@@ -594,5 +698,6 @@ static void scenario_tissue(void)
 CHECK_MAIN("tled", CASE(compile_precomputes), CASE(rejects_bad_input), CASE(rigid_motion_is_force_free),
            CASE(tangent_matches_finite_differences), CASE(threads_bit_identical), CASE(substeps_follow_critical_step),
            CASE(forces_are_the_energy_gradient_through_inversion),
-           CASE(a_crushed_block_recovers), CASE(a_non_finite_value_rolls_back), CASE(mass_scaling_reports_factor), CASE(boundary_conditions),
+           CASE(a_crushed_block_recovers), CASE(a_non_finite_value_rolls_back), CASE(a_runaway_rolls_back), CASE(mass_scaling_reports_factor),
+           CASE(selective_mass_scaling_adds_mass_where_needed), CASE(boundary_conditions),
            CASE(implicit_steps_settle_on_static), CASE(scenario_tissue))

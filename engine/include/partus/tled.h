@@ -63,6 +63,13 @@ typedef enum {
     PTT_TLED_ANP = 1     /* average nodal pressure tetrahedron */
 } ptt_tled_element;
 
+/* How mass scaling reaches target_dt. */
+typedef enum {
+    PTT_TLED_MASS_UNIFORM = 0,  /* one density factor for the whole mesh, set by its stiffest element */
+    PTT_TLED_MASS_SELECTIVE = 1 /* each element only as much as it needs to be stable at target_dt, so
+                                 * a few small elements do not make the whole mesh heavy */
+} ptt_tled_mass_scaling;
+
 /* What to compile. Start from pt_tled_default_def(); arrays are borrowed during compile only. */
 typedef struct {
     pt_tled_material material;
@@ -70,6 +77,7 @@ typedef struct {
     double damping;      /* alpha of the mass-proportional damping, 1/s */
     double safety;       /* stable substep = safety * dt_bound, in (0, 1] */
     double target_dt;    /* s; when above the stable substep, density is scaled to reach it (0: off) */
+    ptt_tled_mass_scaling mass_scaling;
     double min_jacobian; /* an element whose volume ratio J falls to this counts as inverted: the
                           * explicit step still gives it a restoring force, the implicit solve
                           * refuses it */
@@ -115,8 +123,12 @@ typedef struct {
      * tetrahedra with lumped masses it is about 0.7 dt_critical, and steps near dt_critical do
      * blow up without damping, so the substep derives from this one. */
     double dt_bound;
-    double mass_scale;   /* density factor applied to reach target_dt (1: none) */
-    double dt_stable;    /* largest substep pt_tled_advance takes: safety * dt_bound * sqrt(mass_scale), s */
+    double max_displacement; /* m: a node displaced farther than this (ten times the mesh's extent)
+                              * is running away, and the advance is rolled back as for a non-finite
+                              * value: an unstable explicit step grows through finite values first */
+    double mass_scale;   /* scaled over physical mass, the whole mesh's, after reaching target_dt (1: none) */
+    double dt_stable;    /* largest substep pt_tled_advance takes (safety * dt_bound, or target_dt when
+                          * mass scaling reaches it), s */
     /* Nodal gather: the element slots of node n are slot[slot_ptr[n] .. slot_ptr[n+1]-1],
      * ascending; a slot is the offset 3 (a nelem + e) of its x force in pt_tled_scratch.fe. */
     int *slot_ptr;       /* nnode + 1 */
