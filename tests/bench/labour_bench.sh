@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The default labour scene headless (partus run), at the coarse pelvic floor it ships with and at
-# the thesis's full resolution (19,008 tetrahedra, same 0.2 ms mass-scaled substep):
+# the thesis's full resolution (19,008 tetrahedra, the same 1 ms substep with selective mass scaling):
 #   labour.default.rtf             simulated seconds per wall second over the first
 #                                  LABOUR_BENCH_SECONDS (160: the head is born at 125 s)
 #   labour.default.head_born_s     when the head is born (-1 if not within them)

@@ -1,19 +1,25 @@
 /* The default labour scene (assets/scenarios/labour-lot.json) over its first 40 s, LOT against
- * its mirror image ROT, and the half-trunk scene until its trunk is delivered. The default scene over its first 40 s: the head
- * descends into the pelvis, engages and presses on the pelvic floor, which carries part of the
- * expulsion force and stretches; nothing is rolled back. And the mass scaling it uses to step
- * the levator ani at 0.2 ms is checked against a reference run at half that step (a quarter of
- * the added mass), with the acceptance rule of the scene's real-time budget: the same events in
- * the same order, event times within 10%, final rotation within 10 degrees, and here also the
- * final station within 3 mm (the added mass the head carries off the levator slows it a little:
- * about 2 mm of the 2 cm it has gone below the spines by 40 s). */
+ * its mirror image ROT, the half-trunk scene until its trunk is delivered, and the static
+ * against the mobile sacrum. The default scene over its first 40 s: the head descends into the
+ * pelvis, engages and presses on the pelvic floor, which carries part of the expulsion force
+ * and stretches; nothing is rolled back. And the mass scaling it uses to step the levator ani at
+ * 1 ms (selective: each element only as heavy as its own stability at 1 ms needs, with a safety
+ * factor of 0.7) is checked against a reference run at a tenth of that step, where most elements
+ * keep their physical mass (4 times the levator's mass in all, against the scene's 590), with the
+ * acceptance rule of the scene's real-time budget: the same events in the same order, event
+ * times within 10%, final rotation within 10 degrees, and here also the final station within
+ * 3 mm. The thesis gives no step; an unscaled run (a 14 us substep) would take ten minutes of
+ * the suite. */
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
 
 #include "scene.h"
 
-static char *scenario_text(const char *target_dt)
+#define SCENE_TISSUE_STEP "\"target_dt_s\": 0.001, \"mass_scaling\": \"selective\", \"safety\": 0.7"
+
+/* The default scene with its tissue stepped as step says (the text that replaces SCENE_TISSUE_STEP). */
+static char *scenario_text(const char *step)
 {
     FILE *f = fopen("assets/scenarios/labour-lot.json", "rb");
     CHECK(f != NULL);
@@ -22,12 +28,11 @@ static char *scenario_text(const char *target_dt)
     size_t n = fread(buf, 1, sizeof buf - 1, f);
     fclose(f);
     buf[n] = 0;
-    char *at = strstr(buf, "\"target_dt_s\": 0.0002");
+    char *at = strstr(buf, SCENE_TISSUE_STEP);
     CHECK(at != NULL);
     if (!at) return NULL;
     static char out[1 << 16];
-    snprintf(out, sizeof out, "%.*s\"target_dt_s\": %s%s", (int)(at - buf), buf, target_dt,
-             at + strlen("\"target_dt_s\": 0.0002"));
+    snprintf(out, sizeof out, "%.*s%s%s", (int)(at - buf), buf, step, at + strlen(SCENE_TISSUE_STEP));
     return out;
 }
 
@@ -37,11 +42,11 @@ typedef struct {
     double scale;
 } outcome;
 
-static outcome run(const char *target_dt, double seconds)
+static outcome run(const char *step, double seconds)
 {
     outcome o;
     memset(&o, 0, sizeof o);
-    char *json = scenario_text(target_dt);
+    char *json = scenario_text(step);
     pt_model *m = json ? scene_compile(json) : NULL;
     if (!m) return o;
     pt_data *d = pt_data_create(m);
@@ -81,10 +86,10 @@ static void print(const char *label, const outcome *o)
 static void head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outcome(void)
 {
     const double T = 40;
-    outcome a = run("0.0002", T), ref = run("0.0001", T);
+    outcome a = run(SCENE_TISSUE_STEP, T), ref = run("\"target_dt_s\": 0.0001, \"mass_scaling\": \"selective\"", T);
     print("scene", &a);
     print("reference", &ref);
-    CHECK(ref.scale < a.scale / 3.5);
+    CHECK(ref.scale < a.scale / 50);
     /* what the scene does */
     CHECK(a.event[PT_EV_DESCENT] >= 0 && a.event[PT_EV_ENGAGEMENT] >= 0);
     CHECK(a.event[PT_EV_DESCENT] < a.event[PT_EV_ENGAGEMENT]);
@@ -115,8 +120,10 @@ static void head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outco
  * coarse levator's most stretched element stays below 8 (5.6 here; 3.3 is what MRI-based models
  * give for the most stretched muscle, Lien et al. 2004); the bound guards against the failure the
  * ROT scene had while the sheet's coccygeal end was held to the coccyx: a stretch of 14, an
- * inverted element and every step rolled back from 128 s. The head does not rotate: the thesis's
- * internal rotation is still not reproduced. */
+ * inverted element and every step rolled back from 128 s. With the levator's safety factor at
+ * 0.9 instead of the scenes' 0.7, an element the trunk squashed at 127 s stiffened beyond its
+ * 1 ms step and every later step was refused: the warnings bound catches that too. The head
+ * does not rotate: the thesis's internal rotation is still not reproduced. */
 static void half_trunk_is_delivered(void)
 {
     FILE *f = fopen("assets/scenarios/labour-half-trunk.json", "rb");
@@ -154,6 +161,54 @@ static void half_trunk_is_delivered(void)
     CHECK(stretch < 8.0);
     pt_data_free(d);
     pt_model_free(m);
+}
+
+static pt_model *scene_file(const char *path)
+{
+    char err[4096];
+    pt_spec *s = pt_spec_load(path, err, sizeof err);
+    pt_model *m = s ? pt_compile(s, err, sizeof err) : NULL;
+    pt_spec_free(s);
+    CHECK_MSG(m != NULL, "%s: %s", path, err);
+    return m;
+}
+
+/* Static against mobile sacrum (thesis 4.2): labour-static-sacrum is labour-lot with the sacrum
+ * and coccyx held still. Stepped side by side, the static pelvis arrests the head transverse
+ * below the spines (no descent for the scene's 60 s stall), while the mobile one, whose
+ * sacrum and coccyx give way, lets the same head be born. In the thesis the static sacrum
+ * stops the head's rotation short and the mobile one lets it complete; here neither head turns,
+ * so the difference shows as arrest against birth. */
+static void static_sacrum_arrests_where_the_mobile_one_is_born(void)
+{
+    pt_model *mob = scene_file("assets/scenarios/labour-lot.json"), *fix = scene_file("assets/scenarios/labour-static-sacrum.json");
+    if (!mob || !fix) return;
+    pt_data *a = pt_data_create(mob), *b = pt_data_create(fix);
+    long n = (long)(200 / mob->dt + 0.5);
+    for (long i = 0; i < n; i++) {
+        int born = pt_event_time(mob, a, PT_EV_HEAD_BORN) >= 0, stopped = pt_event_time(fix, b, PT_EV_ARREST) >= 0;
+        if (born && stopped) break;
+        if (!born) pt_step(mob, a);
+        if (!stopped) pt_step(fix, b);
+    }
+    pt_labour_metrics ma, mb;
+    pt_labour_metrics_of(mob, a, &ma);
+    pt_labour_metrics_of(fix, b, &mb);
+    printf("mobile sacrum: head born at %.1f s (arrest %.1f s); static sacrum: %s at %.1f s, station %+.1f cm, "
+           "rotation %.1f deg (head born %.1f s)\n",
+           pt_event_time(mob, a, PT_EV_HEAD_BORN), pt_event_time(mob, a, PT_EV_ARREST),
+           pt_arrest_name(pt_arrest_reason(fix, b)), pt_event_time(fix, b, PT_EV_ARREST), mb.station_cm, mb.rotation_deg,
+           pt_event_time(fix, b, PT_EV_HEAD_BORN));
+    CHECK(pt_event_time(mob, a, PT_EV_HEAD_BORN) > 0);
+    CHECK(pt_event_time(mob, a, PT_EV_ARREST) < 0);
+    CHECK_EQ_INT(pt_arrest_reason(fix, b), PT_ARREST_TRANSVERSE);
+    CHECK(pt_event_time(fix, b, PT_EV_HEAD_BORN) < 0);
+    CHECK(mb.station_cm > 0);
+    CHECK(a->warnings + b->warnings <= 20);
+    pt_data_free(a);
+    pt_data_free(b);
+    pt_model_free(mob);
+    pt_model_free(fix);
 }
 
 /* The default scene in the given position, with the fetus free to turn: the rotational damping
@@ -224,4 +279,5 @@ static void lot_and_rot_run_as_mirror_images(void)
 }
 
 CHECK_MAIN("labour_scene", CASE(head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outcome),
-           CASE(lot_and_rot_run_as_mirror_images), CASE(half_trunk_is_delivered))
+           CASE(lot_and_rot_run_as_mirror_images), CASE(half_trunk_is_delivered),
+           CASE(static_sacrum_arrests_where_the_mobile_one_is_born))
