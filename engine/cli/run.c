@@ -96,9 +96,11 @@ static int csv_row(FILE *f, const pt_model *m, const pt_data *d, plot_series *pl
     if (m->has_labour) fprintf(f, ",%.9g,%.6g,%.6g,%.6g", l.leading_y, l.station_cm, l.rotation_deg, l.expulsion_n);
     for (int i = 0; i < pt_tissue_count(m); i++) {
         pt_tissue_status st;
+        pt_tissue_strain sn;
         pt_tissue_status_get(m, d, i, &st);
+        pt_tissue_strain_get(m, d, i, &sn);
         fprintf(f, ",%.6g,%.6g,%d", sqrt(st.force[0] * st.force[0] + st.force[1] * st.force[1] + st.force[2] * st.force[2]),
-                pt_tissue_max_stretch(m, d, i, NULL), pt_tissue_inverted_elements(m, d, i));
+                sn.max_stretch, sn.inverted);
     }
     fprintf(f, ",%.9g\n", x.kinetic_energy);
     return plot_append(plot, d->time, 100.0 * l.leading_y, l.rotation_deg, x.neck_flexion / PT_DEG,

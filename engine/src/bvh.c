@@ -182,8 +182,9 @@ static int overlaps(const pt_bvh_node *n, const double lo[3], const double hi[3]
 static int tri_overlaps(const pt_trimesh *m, int t, const double lo[3], const double hi[3])
 {
     const double *a = m->vert + 3 * m->tri[3 * t], *b = m->vert + 3 * m->tri[3 * t + 1], *c = m->vert + 3 * m->tri[3 * t + 2];
+    /* Comparisons rather than fmin/fmax, which are library calls here (vertices are finite). */
     for (int k = 0; k < 3; k++)
-        if (fmax(a[k], fmax(b[k], c[k])) < lo[k] || fmin(a[k], fmin(b[k], c[k])) > hi[k]) return 0;
+        if ((a[k] < lo[k] && b[k] < lo[k] && c[k] < lo[k]) || (a[k] > hi[k] && b[k] > hi[k] && c[k] > hi[k])) return 0;
     return 1;
 }
 

@@ -9,7 +9,7 @@
 
 /* The closest surface point q of the ellipsoid with semi-axes a to the interior point l: q_i =
  * a_i^2 l_i / (a_i^2 + t) with t in (-min a_i^2, 0] where q lies on the surface. The surface
- * condition falls monotonically in t there, so bisection finds it; when the point lies in the
+ * condition falls monotonically in t there, so a bracketed root search finds it; when the point lies in the
  * plane of the smallest axis the root can sit at the end of that interval (the point is nearer
  * the two caps of that axis than the surface's rim), and q has its component along that axis
  * from the surface equation. */
@@ -18,17 +18,28 @@ static pt_vec3 ellipsoid_closest(const double a[3], const double l[3])
     int m = 0;
     for (int k = 1; k < 3; k++)
         if (a[k] < a[m]) m = k;
-    double lo = -a[m] * a[m], hi = 0, q[3];
-    for (int it = 0; it < 200 && hi - lo > 1e-15 * a[m] * a[m]; it++) {
-        double t = 0.5 * (lo + hi), f = -1;
+    /* Newton on the convex, falling condition, kept inside the bracket [lo, hi] that holds the
+     * root (bisecting when a step would leave it): a few steps instead of fifty halvings. */
+    double lo = -a[m] * a[m], hi = 0, q[3], t = 0, tol = 1e-15 * a[m] * a[m];
+    for (int it = 0; it < 200 && hi - lo > tol; it++) {
+        double f = -1, df = 0;
         for (int k = 0; k < 3; k++) {
-            double r = a[k] * l[k] / (a[k] * a[k] + t);
+            double w = 1 / (a[k] * a[k] + t), r = a[k] * l[k] * w;
             f += r * r;
+            df -= 2 * r * r * w;
         }
         if (f > 0) lo = t;
         else hi = t;
+        if (f == 0) break;
+        double next = t - f / df;
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+        if (fabs(next - t) <= tol) {
+            t = next;
+            break;
+        }
+        t = next;
     }
-    double t = 0.5 * (lo + hi), rest = 1;
+    double rest = 1;
     for (int k = 0; k < 3; k++) {
         q[k] = a[k] * a[k] * l[k] / (a[k] * a[k] + t);
         if (k != m) rest -= q[k] * q[k] / (a[k] * a[k]);

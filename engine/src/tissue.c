@@ -71,33 +71,48 @@ static double largest_eigenvalue(const double A[9])
     return q + 2.0 * p * cos(phi);
 }
 
-double pt_tissue_max_stretch(const pt_model *m, const pt_data *d, int i, int *elem)
+int pt_tissue_strain_get(const pt_model *m, const pt_data *d, int i, pt_tissue_strain *out)
 {
-    if (elem) *elem = -1;
-    if (i < 0 || i >= pt_tissue_count(m)) return NAN;
-    const pt_tissue *t = &m->tissues->tissue[i];
+    *out = (pt_tissue_strain){NAN, -1, -1};
+    if (i < 0 || i >= pt_tissue_count(m)) return PT_ERANGE;
+    const pt_tled_model *tl = &m->tissues->tissue[i].tled;
     const double *u = pt_tissue_displacement(m, d, i);
     double best = 0;
-    for (int e = 0; e < t->tled.nelem; e++) {
+    int inverted = 0;
+    for (int e = 0; e < tl->nelem; e++) {
         double X[9], g[4][3], C[9];
-        ptu_tled_element_F(&t->tled, e, u, X, g);
+        ptu_tled_element_F(tl, e, u, X, g);
+        double J = X[0] * (X[4] * X[8] - X[5] * X[7]) - X[1] * (X[3] * X[8] - X[5] * X[6]) +
+                   X[2] * (X[3] * X[7] - X[4] * X[6]);
+        inverted += !(J > tl->min_jacobian);
+        /* tr C bounds C's largest eigenvalue from above: most elements cannot beat the best. */
+        double tr = 0;
+        for (int k = 0; k < 9; k++) tr += X[k] * X[k];
+        if (!(tr > best)) continue;
         for (int a = 0; a < 3; a++)
             for (int b = 0; b < 3; b++) C[3 * a + b] = X[a] * X[b] + X[3 + a] * X[3 + b] + X[6 + a] * X[6 + b];
         double l = largest_eigenvalue(C);
         if (l > best) {
             best = l;
-            if (elem) *elem = e;
+            out->max_stretch_elem = e;
         }
     }
-    return sqrt(best);
+    out->max_stretch = sqrt(best);
+    out->inverted = inverted;
+    return PT_OK;
+}
+
+double pt_tissue_max_stretch(const pt_model *m, const pt_data *d, int i, int *elem)
+{
+    pt_tissue_strain s;
+    pt_tissue_strain_get(m, d, i, &s);
+    if (elem) *elem = s.max_stretch_elem;
+    return s.max_stretch;
 }
 
 int pt_tissue_inverted_elements(const pt_model *m, const pt_data *d, int i)
 {
-    if (i < 0 || i >= pt_tissue_count(m)) return -1;
-    const pt_tled_model *tl = &m->tissues->tissue[i].tled;
-    const double *u = pt_tissue_displacement(m, d, i);
-    int n = 0;
-    for (int e = 0; e < tl->nelem; e++) n += !(ptu_tled_element_J(tl, e, u) > tl->min_jacobian);
-    return n;
+    pt_tissue_strain s;
+    pt_tissue_strain_get(m, d, i, &s);
+    return s.inverted;
 }

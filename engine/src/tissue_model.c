@@ -105,8 +105,10 @@ size_t tissue_clock_len(const pt_model *m)
 
 size_t tissue_arena_bytes(const pt_model *m)
 {
-    /* world positions and their previous values for the projection, the nodes it moved, the
-     * displacements of the nodes held to moving bones, and the start-of-step poses */
+    /* world positions and their previous values for the projection, the nodes it moved and the
+     * elements checked around them, the displacements of the nodes held to moving bones, and the
+     * start-of-step poses */
     if (!m->tissues) return 0;
-    return (3 * 3 * sizeof(double) + sizeof(int)) * tissue_node_len(m) + 7 * sizeof(double) * (size_t)m->nbody + 320;
+    return (3 * 3 * sizeof(double) + sizeof(int)) * tissue_node_len(m) + tissue_elem_len(m) +
+           7 * sizeof(double) * (size_t)m->nbody + 384;
 }

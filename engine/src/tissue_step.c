@@ -87,10 +87,12 @@ static pt_tissue_body body_at(const pt_model *m, const pt_data *d, const pt_tiss
 }
 
 /* Whether an element around node n has inverted (J <= min_jacobian) at displacements u. */
-static int around_inverted(const pt_tled_model *tl, const double *u, int n)
+static int around_inverted(const pt_tled_model *tl, const double *u, int n, unsigned char *checked)
 {
     for (int s = tl->slot_ptr[n]; s < tl->slot_ptr[n + 1]; s++) {
         int e = (tl->slot[s] / 3) % tl->nelem;
+        if (checked[e]) continue;
+        checked[e] = 1;
         if (!(ptu_tled_element_J(tl, e, u) > tl->min_jacobian)) return 1;
     }
     return 0;
@@ -104,7 +106,7 @@ static int around_inverted(const pt_tled_model *tl, const double *u, int n)
  * else 0. */
 static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_tled_model *tl, double friction,
                     const double *pose0, double frac, double hs, double weight, int last, double *x, double *xp,
-                    int *moved)
+                    int *moved, unsigned char *checked)
 {
     int bad = 0;
     const int n = tl->nnode;
@@ -132,7 +134,9 @@ static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_t
             moment = ptu_v3_madd(moment, ptu_v3_load(xi), tl->mass[i]);
         }
         /* once every moved node is in place */
-        for (int k = 0; k < nmoved && !bad; k++) bad = around_inverted(tl, u, moved[k]);
+        /* each element once, though it may have several moved corners */
+        if (nmoved) memset(checked, 0, (size_t)tl->nelem);
+        for (int k = 0; k < nmoved && !bad; k++) bad = around_inverted(tl, u, moved[k], checked);
         if (last && mass > 0) {
             c[6] = mass;
             ptu_v3_store(c + 7, ptu_v3_scale(moment, 1.0 / mass));
@@ -178,11 +182,12 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
         double *x = t->nbody ? arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode) : NULL;
         double *xp = t->nbody ? arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode) : NULL;
         int *moved = t->nbody ? arena_take(d, sizeof(int) * (size_t)tl.nnode) : NULL;
+        unsigned char *checked = t->nbody ? arena_take(d, (size_t)tl.nelem) : NULL;
         for (int k = 1; k <= nsub && !bad; k++) {
             bad = pt_tled_advance(&tl, &st, &w, hs) != 0;
             if (!bad && t->nbody && with_contact)
                 bad = project(m, d, t, &tl, d->param[t->param_adr + PT_TP_FRICTION], pose0, (double)k / nsub, hs,
-                        1.0 / nsub, k == nsub, x, xp, moved);
+                        1.0 / nsub, k == nsub, x, xp, moved, checked);
         }
         clock[0] = st.h;
         clock[1] = st.time;

@@ -9,7 +9,7 @@
 set -euo pipefail
 build=${PARTUS_BUILD:-$PWD/build}
 dir=$(mktemp -d)
-trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$dir"' EXIT
+trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$dir"' EXIT
 seconds=${HAPTIC_BENCH_SECONDS:-8}
 cat >"$dir/hold.txt" <<SCRIPT
 mode path

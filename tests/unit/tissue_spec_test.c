@@ -73,6 +73,13 @@ static void runtime_parameters_and_info(void)
     double *u = d->tissue_u;
     for (int n = 0; n < ti.nnode; n++) u[3 * n] = 0.2 * ti.x0[3 * n];
     CHECK_NEAR(pt_tissue_max_stretch(m, d, 0, NULL), 1.2, 1e-9);
+    /* and by the one-pass summary, with the element and the inverted count (none) */
+    pt_tissue_strain sn;
+    CHECK_EQ_INT(pt_tissue_strain_get(m, d, 0, &sn), PT_OK);
+    CHECK_NEAR(sn.max_stretch, 1.2, 1e-9);
+    CHECK(sn.max_stretch_elem >= 0);
+    CHECK_EQ_INT(sn.inverted, 0);
+    CHECK_EQ_INT(pt_tissue_strain_get(m, d, 1, &sn), PT_ERANGE);
     CHECK(pt_tissue_displacement(m, d, 1) == NULL);
     pt_data_free(d);
     pt_model_free(m);

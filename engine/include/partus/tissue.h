@@ -63,4 +63,13 @@ double pt_tissue_max_stretch(const pt_model *m, const pt_data *d, int i, int *el
  * Computed on demand, O(elements). */
 int pt_tissue_inverted_elements(const pt_model *m, const pt_data *d, int i);
 
+/* Both of the above in one pass over the elements: the largest stretch, its element and the
+ * inverted elements of tissue i; PT_ERANGE when i is out of range. */
+typedef struct {
+    double max_stretch;
+    int max_stretch_elem;
+    int inverted;
+} pt_tissue_strain;
+int pt_tissue_strain_get(const pt_model *m, const pt_data *d, int i, pt_tissue_strain *out);
+
 #endif
