@@ -133,12 +133,10 @@ static void element_geometry(const pt_tetmesh *mesh, int e, double g[3][3], doub
 }
 
 /* Central differences are stable for h <= 2 / omega_max, and omega_max of the mesh is at most the
- * largest element frequency (Irons' bound). Each element's comes from power iteration on
- * M_e^-1 K_e with the tangent at rest and the unscaled lumped masses. */
-/* Each element's largest squared frequency at rest with its own lumped masses rho V / 4, into
- * w2 (nelem), and the largest of them. Element by element (the element eigenvalue inequality)
- * the whole mesh's largest frequency is at most the largest element's, so 2 / sqrt of the
- * result is a guaranteed stability limit, and so is each element's with masses it adds. */
+ * largest element frequency (Irons' bound), each element with its own share of the nodal masses;
+ * that holds too when each element adds mass of its own. Into w2 (nelem): each element's largest
+ * squared frequency, by power iteration on M_e^-1 K_e with the tangent at rest and the unscaled
+ * lumped masses rho V / 4; returns the largest. */
 static double element_frequencies(const pt_tled_model *m, double *w2)
 {
     double wmax2 = 0;
@@ -244,9 +242,6 @@ int pt_tled_compile(const pt_tetmesh *mesh, const pt_tled_def *def, pt_tled_mode
     m->max_displacement = 10.0 * sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                                       (hi[2] - lo[2]) * (hi[2] - lo[2]));
     m->dt_critical = min_alt / m->wave_speed;
-    /* Also a bound for the average nodal pressure element: at rest its nodal volumetric energy,
-     * sum V_n K/2 (sum_e w_ne (J_e - 1))^2 with weights w_ne summing to 1, is at most the
-     * elements' sum V_e K/2 (J_e - 1)^2 (Jensen), so its stiffness and frequencies are lower. */
     for (int n = 0; n < m->nnode; n++) {
         if (!(m->mass[n] > 0)) {
             ptu_tled_errf(err, errsz, "tled: node %d belongs to no element", n);
@@ -260,6 +255,9 @@ int pt_tled_compile(const pt_tetmesh *mesh, const pt_tled_def *def, pt_tled_mode
         ptu_tled_errf(err, errsz, "tled: out of memory");
         return -1;
     }
+    /* Also a bound for the average nodal pressure element: at rest its nodal volumetric energy,
+     * sum V_n K/2 (sum_e w_ne (J_e - 1))^2 with weights w_ne summing to 1, is at most the
+     * elements' sum V_e K/2 (J_e - 1)^2 (Jensen), so its stiffness and frequencies are lower. */
     double wmax2 = element_frequencies(m, w2);
     m->dt_bound = 2.0 / sqrt(wmax2);
     m->dt_stable = def->safety * m->dt_bound;
