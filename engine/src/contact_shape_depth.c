@@ -9,10 +9,10 @@
 
 /* The closest surface point q of the ellipsoid with semi-axes a to the interior point l: q_i =
  * a_i^2 l_i / (a_i^2 + t) with t in (-min a_i^2, 0] where q lies on the surface. The surface
- * condition falls monotonically in t there, so a bracketed root search finds it; when the point lies in the
- * plane of the smallest axis the root can sit at the end of that interval (the point is nearer
- * the two caps of that axis than the surface's rim), and q has its component along that axis
- * from the surface equation. */
+ * condition falls monotonically in t there, so a bracketed root search finds it; when the point
+ * lies in the plane of the smallest axis the root can sit at the end of that interval (the point
+ * is nearer the two caps of that axis than the surface's rim), and q has its component along
+ * that axis from the surface equation. */
 static pt_vec3 ellipsoid_closest(const double a[3], const double l[3])
 {
     int m = 0;

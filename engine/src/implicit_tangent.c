@@ -27,7 +27,7 @@ int ptu_tled_element_tangent_p(const pt_tled_model *m, int e, const double *u, c
 {
     double X[9], g[4][3];
     ptu_tled_element_F(m, e, u, X, g);
-    double J = X[0] * (X[4] * X[8] - X[5] * X[7]) - X[1] * (X[3] * X[8] - X[5] * X[6]) + X[2] * (X[3] * X[7] - X[4] * X[6]);
+    double J = ptu_det3(X);
     if (!(J > m->min_jacobian) || !isfinite(J)) return -1;
     double C[9], Ci[9], S[9];
     for (int i = 0; i < 3; i++)

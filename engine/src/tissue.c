@@ -82,9 +82,7 @@ int pt_tissue_strain_get(const pt_model *m, const pt_data *d, int i, pt_tissue_s
     for (int e = 0; e < tl->nelem; e++) {
         double X[9], g[4][3], C[9];
         ptu_tled_element_F(tl, e, u, X, g);
-        double J = X[0] * (X[4] * X[8] - X[5] * X[7]) - X[1] * (X[3] * X[8] - X[5] * X[6]) +
-                   X[2] * (X[3] * X[7] - X[4] * X[6]);
-        inverted += !(J > tl->min_jacobian);
+        inverted += !(ptu_det3(X) > tl->min_jacobian);
         /* tr C bounds C's largest eigenvalue from above: most elements cannot beat the best. */
         double tr = 0;
         for (int k = 0; k < 9; k++) tr += X[k] * X[k];

@@ -26,16 +26,11 @@ void ptu_tled_element_F(const pt_tled_model *m, int e, const double *u, double X
     }
 }
 
-static double det3(const double X[9])
-{
-    return X[0] * (X[4] * X[8] - X[5] * X[7]) - X[1] * (X[3] * X[8] - X[5] * X[6]) + X[2] * (X[3] * X[7] - X[4] * X[6]);
-}
-
 double ptu_tled_element_J(const pt_tled_model *m, int e, const double *u)
 {
     double X[9], g[4][3];
     ptu_tled_element_F(m, e, u, X, g);
-    return det3(X);
+    return ptu_det3(X);
 }
 
 void pt_tled_pk2(const pt_tled_material *mat, const double X[9], double S[9])
@@ -43,7 +38,7 @@ void pt_tled_pk2(const pt_tled_material *mat, const double X[9], double S[9])
     double C[9];
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) C[3 * i + j] = X[i] * X[j] + X[3 + i] * X[3 + j] + X[6 + i] * X[6 + j];
-    double J = det3(X);
+    double J = ptu_det3(X);
     double Ci[9];
     double iJ2 = 1.0 / (J * J);
     Ci[0] = (C[4] * C[8] - C[5] * C[7]) * iJ2;
@@ -65,7 +60,7 @@ double ptu_tled_nodal_dilatation(const pt_tled_model *m, const double *u, int n)
         int e = (m->slot[s] / 3) % m->nelem;
         double X[9], g[4][3];
         ptu_tled_element_F(m, e, u, X, g);
-        dv += 0.25 * m->vol[e] * (det3(X) - 1.0);
+        dv += 0.25 * m->vol[e] * (ptu_det3(X) - 1.0);
     }
     return dv / m->nodal_vol[n];
 }
@@ -79,7 +74,7 @@ double pt_tled_strain_energy(const pt_tled_model *m, const double *u)
     for (int e = 0; e < m->nelem; e++) {
         double X[9], g[4][3];
         ptu_tled_element_F(m, e, u, X, g);
-        double J = det3(X);
+        double J = ptu_det3(X);
         double I1 = 0;
         for (int k = 0; k < 9; k++) I1 += X[k] * X[k];
         double iso = J < PTU_TLED_J_ISO ? ptu_tled_iso_factor_low(J) : pow(J, -2.0 / 3.0);

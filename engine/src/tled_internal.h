@@ -24,6 +24,12 @@ double ptu_tled_element_J(const pt_tled_model *m, int e, const double *u);
  * pushes back out instead of stopping the step. */
 #define PTU_TLED_J_ISO 0.2
 
+/* det X of a row-major 3x3 matrix: J of a deformation gradient. */
+static inline double ptu_det3(const double X[9])
+{
+    return X[0] * (X[4] * X[8] - X[5] * X[7]) - X[1] * (X[3] * X[8] - X[5] * X[6]) + X[2] * (X[3] * X[7] - X[4] * X[6]);
+}
+
 /* J^-2/3 as continued below PTU_TLED_J_ISO, for J < PTU_TLED_J_ISO. */
 static inline double ptu_tled_iso_factor_low(double J)
 {
