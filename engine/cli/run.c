@@ -1,8 +1,9 @@
-/* partus run: step a scenario headless; write metrics.csv and summary.json.
+/* partus run: step a scenario headless; write metrics.csv, the JSON reports and the plot.
  * Files are written under temporary names and renamed into place only when the run has
  * finished, so a failed run leaves nothing partial behind. */
 #include "cli.h"
 #include "plot.h"
+#include "run_report.h"
 #include "partus/partus.h"
 
 #include <errno.h>
@@ -107,77 +108,11 @@ static int csv_row(FILE *f, const pt_model *m, const pt_data *d, plot_series *pl
                        x.neck_lateral / PT_DEG, l.expulsion_n);
 }
 
-static int write_events(const char *path, const pt_model *m, const pt_data *d)
-{
-    FILE *f = fopen(path, "w");
-    if (!f) return -1;
-    int order[PT_NEVENT], n = 0;
-    for (int e = 0; e < PT_NEVENT; e++)
-        if (pt_event_time(m, d, e) >= 0) order[n++] = e;
-    for (int i = 1; i < n; i++) /* by time, then by the order of the cardinal movements */
-        for (int j = i; j > 0 && pt_event_time(m, d, order[j]) < pt_event_time(m, d, order[j - 1]); j--) {
-            int t = order[j];
-            order[j] = order[j - 1];
-            order[j - 1] = t;
-        }
-    fprintf(f, "{\n  \"scenario\": \"%s\",\n  \"events\": [", m->name);
-    for (int i = 0; i < n; i++)
-        fprintf(f, "%s\n    {\"event\": \"%s\", \"time_s\": %.3f}", i ? "," : "", pt_event_name(order[i]),
-                pt_event_time(m, d, order[i]));
-    fprintf(f, "%s],\n", n ? "\n  " : "");
-    if (m->has_labour) {
-        pt_labour_metrics l;
-        pt_labour_metrics_of(m, d, &l);
-        fprintf(f, "  \"arrest\": \"%s\",\n  \"start_position\": \"%s\",\n  \"final_position\": \"%s\",\n"
-                   "  \"final_station_cm\": %.2f,\n  \"delivered\": %s\n}\n",
-                pt_arrest_name(pt_arrest_reason(m, d)),
-                m->fetal_position >= 0 ? pt_position_name(m->fetal_position) : "as written",
-                pt_position_name(pt_position_nearest(l.rotation_deg)), l.station_cm,
-                pt_event_time(m, d, PT_EV_EXPULSION) >= 0 ? "true" : "false");
-    } else {
-        fprintf(f, "  \"arrest\": \"none\",\n  \"delivered\": false\n}\n");
-    }
-    return fclose(f);
-}
-
 static double now_s(void)
 {
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int write_summary(const char *path, const pt_model *m, const pt_data *d, const char *scenario,
-                         double wall)
-{
-    FILE *f = fopen(path, "w");
-    if (!f) return -1;
-    pt_metrics_t x;
-    pt_metrics(m, d, &x);
-    fprintf(f, "{\n  \"scenario\": \"%s\",\n  \"scenario_file\": \"%s\",\n  \"partus_version\": \"%s\",\n",
-            m->name, scenario, pt_version());
-    fprintf(f, "  \"time_step_s\": %g,\n  \"simulated_s\": %.6f,\n  \"steps\": %lld,\n", m->dt, d->time,
-            (long long)d->nstep);
-    fprintf(f, "  \"wall_s\": %.6f,\n  \"real_time_factor\": %.3f,\n", wall, wall > 0 ? d->time / wall : 0.0);
-    fprintf(f, "  \"warnings\": %lld,\n  \"state_hash\": \"%016llx\",\n", (long long)d->warnings,
-            (unsigned long long)pt_state_hash(m, d));
-    fprintf(f, "  \"tissues\": [");
-    for (int i = 0; i < pt_tissue_count(m); i++) {
-        pt_tissue_info ti;
-        pt_tissue_status st;
-        pt_tissue_get(m, i, &ti);
-        pt_tissue_status_get(m, d, i, &st);
-        fprintf(f, "%s\n    {\"name\": \"%s\", \"nodes\": %d, \"elements\": %d, \"mass_scale\": %.6g, "
-                   "\"stable_substep_s\": %.6g, \"substeps\": %ld, \"rollbacks\": %d, \"max_stretch\": %.6g, "
-                   "\"inverted_elements\": %d}",
-                i ? "," : "", ti.name, ti.nnode, ti.nelem, ti.mass_scale, ti.dt_substep, st.substeps, st.rollbacks,
-                pt_tissue_max_stretch(m, d, i, NULL), pt_tissue_inverted_elements(m, d, i));
-    }
-    fprintf(f, "%s],\n", pt_tissue_count(m) ? "\n  " : "");
-    fprintf(f, "  \"final\": {\"neck_flexion_deg\": %.6g, \"neck_axial_rotation_deg\": %.6g, "
-               "\"neck_lateral_bending_deg\": %.6g, \"kinetic_energy_j\": %.6g}\n}\n",
-            x.neck_flexion / PT_DEG, x.neck_axial / PT_DEG, x.neck_lateral / PT_DEG, x.kinetic_energy);
-    return fclose(f);
 }
 
 int cli_run(int argc, char **argv)
@@ -239,7 +174,7 @@ int cli_run(int argc, char **argv)
         event_t[e] = pt_event_time(m, d, e);
         event_name[e] = pt_event_name(e);
     }
-    if (write_summary(sum_tmp, m, d, o.scenario, wall) != 0 || write_events(ev_tmp, m, d) != 0 ||
+    if (run_write_summary(sum_tmp, m, d, o.scenario, wall) != 0 || run_write_events(ev_tmp, m, d) != 0 ||
         plot_write_svg(svg_tmp, m->name, &plot, event_t, event_name, PT_NEVENT) != 0 || rename(csv_tmp, csv) != 0 ||
         rename(sum_tmp, sum) != 0 || rename(ev_tmp, ev) != 0 || rename(svg_tmp, svg) != 0) {
         fprintf(stderr, "partus run: cannot write results in %s: %s\n", dir, strerror(errno));
