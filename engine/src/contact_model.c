@@ -175,7 +175,10 @@ size_t contact_force_len(const pt_model *m)
 size_t contact_arena_bytes(const pt_model *m)
 {
     if (!m->contact) return 0;
-    return (size_t)m->contact->cand_cap * sizeof(int) + PT_MANIFOLD_RAW_MAX * sizeof(pt_contact_raw) + 3 * 64;
+    /* contact_apply collides the pairs at once: each has its candidate triangles, raw contacts and count */
+    size_t per_pair = (size_t)m->contact->cand_cap * sizeof(int) + PT_MANIFOLD_RAW_MAX * sizeof(pt_contact_raw) +
+                      sizeof(int);
+    return (size_t)m->contact->npair * per_pair + 3 * 64;
 }
 
 int pt_contact_mesh_count(const pt_model *m) { return m->contact ? m->contact->nmesh : 0; }

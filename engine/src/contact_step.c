@@ -63,10 +63,10 @@ static pt_mat3 outer_split(pt_vec3 n, double kn, double kt)
     return r;
 }
 
-static void apply_pair(rigid_system *s, int p, int *cand, pt_contact_raw *raw)
+/* Pair p's raw contacts at the current state, in the world, into raw (PT_MANIFOLD_RAW_MAX);
+ * cand: cand_cap candidate triangles of work space. Reads the state only; returns the count. */
+static int collide_pair(const pt_model *m, const pt_data *d, int p, int *cand, pt_contact_raw *raw)
 {
-    const pt_model *m = s->m;
-    pt_data *d = s->d;
     const pt_contact_model *cm = m->contact;
     const pt_contact_mesh *mesh = &cm->mesh[cm->pair_mesh[p]];
     int a = cm->convex_body[cm->pair_convex[p]], b = mesh->body;
@@ -92,11 +92,26 @@ static void apply_pair(rigid_system *s, int p, int *cand, pt_contact_raw *raw)
         raw[i].normal = ptu_q_rotate(qm, raw[i].normal);
         raw[i].face = ptu_q_rotate(qm, raw[i].face);
     }
+    return n;
+}
+
+/* Pair p's manifold from its nraw raw contacts, its forces into the rigid-body system and its
+ * packed state. */
+static void apply_pair(rigid_system *s, int p, const pt_contact_raw *raw, int nraw)
+{
+    const pt_model *m = s->m;
+    pt_data *d = s->d;
+    const pt_contact_model *cm = m->contact;
+    int a = cm->convex_body[cm->pair_convex[p]], b = cm->mesh[cm->pair_mesh[p]].body;
+    pt_vec3 pa;
+    pt_quat qa;
+    frame_pose(m, d, a, &pa, &qa);
+    pt_contact_body ma = motion(d, a), mb = motion(d, b);
     double *state = d->contact_state + 1 + (size_t)p * PT_CONTACT_PAIR_STRIDE;
     pt_manifold prev, mf;
     unpack(state, &prev);
     int next_id = (int)d->contact_state[0];
-    ptu_manifold_build(raw, n, &cm->pair_merge[p], &prev, pa, qa, &next_id, &mf);
+    ptu_manifold_build(raw, nraw, &cm->pair_merge[p], &prev, pa, qa, &next_id, &mf);
     d->contact_state[0] = next_id;
 
     pt_wrench wa = {{0, 0, 0}, {0, 0, 0}}, wb = {{0, 0, 0}, {0, 0, 0}};
@@ -120,14 +135,33 @@ static void apply_pair(rigid_system *s, int p, int *cand, pt_contact_raw *raw)
     pack(&mf, state);
 }
 
+/* Triangles, over all pairs' meshes, below which the collisions stay on the calling thread (as a
+ * lone pair's does): their queries would take about as long as starting the thread team. */
+#define CONTACT_PARALLEL_MIN_TRIS 4096
+
+static int collide_in_parallel(const pt_contact_model *cm)
+{
+    long ntri = 0;
+    for (int p = 0; p < cm->npair; p++) ntri += cm->mesh[cm->pair_mesh[p]].mesh.ntri;
+    return cm->npair > 1 && ntri >= CONTACT_PARALLEL_MIN_TRIS;
+}
+
 void contact_apply(rigid_system *s)
 {
     const pt_model *m = s->m;
     pt_data *d = s->d;
+    const pt_contact_model *cm = m->contact;
+    const int npair = cm->npair;
     size_t mark = arena_mark(d);
-    int *cand = arena_take(d, (size_t)m->contact->cand_cap * sizeof(int));
-    pt_contact_raw *raw = arena_take(d, PT_MANIFOLD_RAW_MAX * sizeof(pt_contact_raw));
-    for (int p = 0; p < m->contact->npair; p++) apply_pair(s, p, cand, raw);
+    int *cand = arena_take(d, (size_t)npair * (size_t)cm->cand_cap * sizeof(int));
+    pt_contact_raw *raw = arena_take(d, (size_t)npair * PT_MANIFOLD_RAW_MAX * sizeof(pt_contact_raw));
+    int *nraw = arena_take(d, (size_t)npair * sizeof(int));
+    /* The collisions are independent and share the threads; the manifolds, whose point ids come
+     * from one counter, and the sums of forces follow in pair order, the same for any thread count. */
+#pragma omp parallel for schedule(dynamic, 1) if (collide_in_parallel(cm))
+    for (int p = 0; p < npair; p++)
+        nraw[p] = collide_pair(m, d, p, cand + (size_t)p * cm->cand_cap, raw + (size_t)p * PT_MANIFOLD_RAW_MAX);
+    for (int p = 0; p < npair; p++) apply_pair(s, p, raw + (size_t)p * PT_MANIFOLD_RAW_MAX, nraw[p]);
     arena_release(d, mark);
 }
 

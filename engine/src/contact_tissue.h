@@ -39,4 +39,22 @@ int ptu_tissue_project(const pt_tissue_contact_params *p, const pt_tissue_body *
                        const double *x_prev, const double *mass, const unsigned char *fixed, double dt,
                        pt_wrench *on_body);
 
+/* Work space of ptu_tissue_project_parallel, the caller's, nnode entries each. */
+typedef struct {
+    unsigned char *projected; /* whether the node was inside the body and moved */
+    pt_wrench *reaction;      /* the node's push on the body, torque about motion.pos; set where projected */
+} pt_tissue_project_work;
+
+/* Below this many nodes a projection stays on the calling thread: starting the thread team would
+ * cost about what the second thread saves. */
+#define PT_TISSUE_PROJECT_PARALLEL_MIN_NODES 2048
+
+/* ptu_tissue_project with the nodes shared among the OpenMP threads (from
+ * PT_TISSUE_PROJECT_PARALLEL_MIN_NODES nodes and two threads up; else it is ptu_tissue_project).
+ * The reactions are summed in node order afterwards, so x, *on_body and the count are those of
+ * ptu_tissue_project, bit for bit, for any number of threads. Allocates nothing. */
+int ptu_tissue_project_parallel(const pt_tissue_contact_params *p, const pt_tissue_body *b, int nnode, double *x,
+                                const double *x_prev, const double *mass, const unsigned char *fixed, double dt,
+                                const pt_tissue_project_work *work, pt_wrench *on_body);
+
 #endif

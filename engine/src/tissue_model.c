@@ -1,6 +1,7 @@
 /* Compiles the scenario's soft tissues: builds each TLED model, keeps its mesh and boundary,
  * resolves the bodies it touches and lays out its nodes in the concatenated tissue arrays. */
 #include "tissue_model.h"
+#include "contact_force.h"
 #include "tissue_attach.h"
 
 #include <stdio.h>
@@ -105,10 +106,10 @@ size_t tissue_clock_len(const pt_model *m)
 
 size_t tissue_arena_bytes(const pt_model *m)
 {
-    /* world positions and their previous values for the projection, the nodes it moved and the
-     * elements checked around them, the displacements of the nodes held to moving bones, and the
-     * start-of-step poses */
+    /* world positions and their previous values for the projection, the nodes it moved, the
+     * elements checked around them, whether each node was projected and its push on the body,
+     * the displacements of the nodes held to moving bones, and the start-of-step poses */
     if (!m->tissues) return 0;
-    return (3 * 3 * sizeof(double) + sizeof(int)) * tissue_node_len(m) + tissue_elem_len(m) +
-           7 * sizeof(double) * (size_t)m->nbody + 384;
+    return (3 * 3 * sizeof(double) + sizeof(int) + 1 + sizeof(pt_wrench)) * tissue_node_len(m) + tissue_elem_len(m) +
+           7 * sizeof(double) * (size_t)m->nbody + 512;
 }

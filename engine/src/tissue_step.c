@@ -98,18 +98,40 @@ static int around_inverted(const pt_tled_model *tl, const double *u, int n, unsi
     return 0;
 }
 
+/* Work space of the projection, from the arena: world positions now and one substep earlier, the
+ * nodes it moved, the elements checked around them and the nodes' pushes on the body. */
+typedef struct {
+    double *x, *xp;
+    int *moved;
+    unsigned char *checked;
+    pt_tissue_project_work nodes;
+} projection_work;
+
+static projection_work take_projection_work(pt_data *d, const pt_tled_model *tl)
+{
+    projection_work w;
+    w.x = arena_take(d, 3 * sizeof(double) * (size_t)tl->nnode);
+    w.xp = arena_take(d, 3 * sizeof(double) * (size_t)tl->nnode);
+    w.moved = arena_take(d, sizeof(int) * (size_t)tl->nnode);
+    w.checked = arena_take(d, (size_t)tl->nelem);
+    w.nodes.projected = arena_take(d, (size_t)tl->nnode);
+    w.nodes.reaction = arena_take(d, sizeof(pt_wrench) * (size_t)tl->nnode);
+    return w;
+}
+
 /* Projects the tissue's nodes out of each body it touches; adds each body's wrench (scaled by
  * weight) to its contact block and, when last, records the mass and centroid of the nodes in
- * contact. x, xp: world positions now and one substep earlier, moved: node indices (work
- * space). Returns 1 when a projection inverted an element next to a node it moved: a body is
+ * contact. Returns 1 when a projection inverted an element next to a node it moved: a body is
  * crushing the tissue, and the step is refused so that the bodies pressing on it stop (step.c);
  * else 0. */
 static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_tled_model *tl, double friction,
-                    const double *pose0, double frac, double hs, double weight, int last, double *x, double *xp,
-                    int *moved, unsigned char *checked)
+                    const double *pose0, double frac, double hs, double weight, int last, const projection_work *work)
 {
     int bad = 0;
     const int n = tl->nnode;
+    double *x = work->x, *xp = work->xp;
+    int *moved = work->moved;
+    unsigned char *checked = work->checked;
     double *u = d->tissue_u + 3 * (size_t)t->node_adr, *up = d->tissue_u_prev + 3 * (size_t)t->node_adr;
     for (int i = 0; i < 3 * n; i++) x[i] = tl->x0[i] + u[i], xp[i] = tl->x0[i] + up[i];
     pt_tissue_contact_params cp = {friction};
@@ -117,7 +139,7 @@ static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_t
         pt_tissue_body tb = body_at(m, d, t, j, pose0, frac);
         pt_wrench w = {{0, 0, 0}, {0, 0, 0}};
         double *c = &d->tissue_contact[(size_t)(t->contact_adr + j) * PT_TISSUE_CONTACT_STRIDE];
-        if (ptu_tissue_project(&cp, &tb, n, x, xp, tl->mass, tl->dmask, hs, &w) == 0) continue;
+        if (ptu_tissue_project_parallel(&cp, &tb, n, x, xp, tl->mass, tl->dmask, hs, &work->nodes, &w) == 0) continue;
         ptu_v3_store(c, ptu_v3_madd(ptu_v3_load(c), w.force, weight));
         ptu_v3_store(c + 3, ptu_v3_madd(ptu_v3_load(c + 3), w.torque, weight));
         double mass = 0;
@@ -179,15 +201,13 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
         double hs = m->dt / nsub;
         memset(&d->tissue_contact[(size_t)t->contact_adr * PT_TISSUE_CONTACT_STRIDE], 0,
                sizeof(double) * PT_TISSUE_CONTACT_STRIDE * (size_t)t->nbody);
-        double *x = t->nbody ? arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode) : NULL;
-        double *xp = t->nbody ? arena_take(d, 3 * sizeof(double) * (size_t)tl.nnode) : NULL;
-        int *moved = t->nbody ? arena_take(d, sizeof(int) * (size_t)tl.nnode) : NULL;
-        unsigned char *checked = t->nbody ? arena_take(d, (size_t)tl.nelem) : NULL;
+        projection_work work = {0};
+        if (t->nbody) work = take_projection_work(d, &tl);
         for (int k = 1; k <= nsub && !bad; k++) {
             bad = pt_tled_advance(&tl, &st, &w, hs) != 0;
             if (!bad && t->nbody && with_contact)
                 bad = project(m, d, t, &tl, d->param[t->param_adr + PT_TP_FRICTION], pose0, (double)k / nsub, hs,
-                        1.0 / nsub, k == nsub, x, xp, moved, checked);
+                        1.0 / nsub, k == nsub, &work);
         }
         clock[0] = st.h;
         clock[1] = st.time;

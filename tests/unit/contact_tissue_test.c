@@ -1,7 +1,9 @@
 /* Tissue node projection: nodes inside a sphere end on its surface, friction keeps or shortens
  * their slip as Coulomb's law says, the reaction on the body is minus the sum of m dx / dt^2,
- * an ellipsoid set symmetrically on a symmetric sheet moves it symmetrically, and a closed mesh
- * (the head's own shape) projects like the convex shape it tessellates. */
+ * an ellipsoid set symmetrically on a symmetric sheet moves it symmetrically, a closed mesh
+ * (the head's own shape) projects like the convex shape it tessellates, and the projection
+ * shared among threads gives the serial one's result bit for bit. */
+#include <omp.h>
 #include <string.h>
 
 #include "check.h"
@@ -194,5 +196,64 @@ static void distance_field_of_sphere(void)
     ptu_trimesh_free(&m);
 }
 
+/* A slab of 4440 nodes (above the parallel threshold) pressed by an ellipsoid, a box, the
+ * ellipsoid's mesh and that mesh with a distance field, each moving and turned: the projection
+ * on two threads, summed afterwards in node order, moves the same nodes to the same places and
+ * gives the same wrench to the last bit as the serial loop. */
+static void parallel_projection_matches_serial_bit_for_bit(void)
+{
+    enum { SX = 37, SY = 4, SZ = 30, SN = SX * SY * SZ };
+    static double y0[3 * SN], ya[3 * SN], yb[3 * SN], yprev[3 * SN], m[SN];
+    static unsigned char fix[SN], projected[SN];
+    static pt_wrench reaction[SN];
+    CHECK(SN >= PT_TISSUE_PROJECT_PARALLEL_MIN_NODES);
+    int k = 0;
+    for (int i = 0; i < SX; i++)
+        for (int j = 0; j < SY; j++)
+            for (int l = 0; l < SZ; l++, k++) {
+                y0[3 * k] = 0.12 * (i / 36.0 - 0.5);
+                y0[3 * k + 1] = -0.015 * j / 3.0;
+                y0[3 * k + 2] = 0.10 * (l / 29.0 - 0.5);
+                yprev[3 * k] = y0[3 * k] + 1e-4 * ((k * 7) % 13 - 6);
+                yprev[3 * k + 1] = y0[3 * k + 1] + 2e-4;
+                yprev[3 * k + 2] = y0[3 * k + 2] - 1e-4 * ((k * 5) % 11 - 5);
+                m[k] = 1e-4 * (1 + k % 7);
+                fix[k] = k % 17 == 0;
+            }
+    pt_convex e = {.type = PTT_CONVEX_ELLIPSOID, .size = {0.047, 0.05, 0.0575}};
+    pt_convex bx = {.type = PTT_CONVEX_BOX, .size = {0.03, 0.02, 0.04}};
+    pt_trimesh mesh;
+    pt_bvh t;
+    pt_sdf sdf;
+    CHECK_EQ_INT(ptu_trimesh_ellipsoid(&mesh, 0.047, 0.05, 0.0575, 96, 48), 0);
+    CHECK_EQ_INT(ptu_bvh_build(&t, &mesh, NULL, 0), 0);
+    CHECK_EQ_INT(ptu_sdf_build(&sdf, &mesh, &t, 0.004, NULL, 0), 0);
+    int threads = omp_get_max_threads();
+    omp_set_num_threads(2);
+    for (int variant = 0; variant < 4; variant++) {
+        const pt_convex *cv = variant == 0 ? &e : variant == 1 ? &bx : NULL;
+        pt_vec3 c = {0.001, (cv == &bx ? 0.02 : 0.05) - 0.008, 0.002}; /* 8 mm into the slab */
+        pt_tissue_body b = {cv, &mesh, &t, variant == 3 ? &sdf : NULL, c, ptu_q_axis_angle(ptu_v3(1, 0.2, 0), 0.3),
+                            {c, {0, -0.01, 0.003}, {0.5, 0, 0.2}}};
+        pt_tissue_contact_params p = {0.3};
+        memcpy(ya, y0, sizeof y0);
+        memcpy(yb, y0, sizeof y0);
+        pt_wrench wa = {{0, 0, 0}, {0, 0, 0}}, wb = wa;
+        int na = ptu_tissue_project(&p, &b, SN, ya, yprev, m, fix, 1e-3, &wa);
+        int nb = ptu_tissue_project_parallel(&p, &b, SN, yb, yprev, m, fix, 1e-3,
+                                             &(pt_tissue_project_work){projected, reaction}, &wb);
+        CHECK_MSG(na > 100, "variant %d projected only %d nodes", variant, na);
+        CHECK_EQ_INT(nb, na);
+        CHECK_MSG(memcmp(ya, yb, sizeof ya) == 0, "variant %d: node positions differ", variant);
+        CHECK_MSG(memcmp(&wa, &wb, sizeof wa) == 0, "variant %d: wrench %.17g against %.17g", variant, wa.force.y,
+                  wb.force.y);
+    }
+    omp_set_num_threads(threads);
+    ptu_sdf_free(&sdf);
+    ptu_bvh_free(&t);
+    ptu_trimesh_free(&mesh);
+}
+
 CHECK_MAIN("contact_tissue", CASE(sphere_pushes_nodes_to_its_surface), CASE(friction_sticks_and_slips),
-           CASE(mirrored_nodes_move_to_mirrored_places), CASE(mesh_body_matches_convex), CASE(distance_field_of_sphere))
+           CASE(mirrored_nodes_move_to_mirrored_places), CASE(mesh_body_matches_convex), CASE(distance_field_of_sphere),
+           CASE(parallel_projection_matches_serial_bit_for_bit))
