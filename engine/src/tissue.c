@@ -78,23 +78,35 @@ int pt_tissue_strain_get(const pt_model *m, const pt_data *d, int i, pt_tissue_s
     const pt_tled_model *tl = &m->tissues->tissue[i].tled;
     const double *u = pt_tissue_displacement(m, d, i);
     double best = 0;
-    int inverted = 0;
-    for (int e = 0; e < tl->nelem; e++) {
-        double X[9], g[4][3], C[9];
-        ptu_tled_element_F(tl, e, u, X, g);
-        inverted += !(ptu_det3(X) > tl->min_jacobian);
-        /* tr C bounds C's largest eigenvalue from above: most elements cannot beat the best. */
-        double tr = 0;
-        for (int k = 0; k < 9; k++) tr += X[k] * X[k];
-        if (!(tr > best)) continue;
-        for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++) C[3 * a + b] = X[a] * X[b] + X[3 + a] * X[3 + b] + X[6 + a] * X[6 + b];
-        double l = largest_eigenvalue(C);
-        if (l > best) {
-            best = l;
-            out->max_stretch_elem = e;
+    int inverted = 0, best_e = -1;
+    /* Each thread keeps its largest (the first element of it, in its share), and the largest of
+     * those wins, the lowest element on a tie: the serial loop's answer for any thread count. The
+     * shares interleave: the eigenvalues skipped depend on where the stretched elements lie. */
+#pragma omp parallel if (tl->nelem >= tl->parallel_min_elems)
+    {
+        double mine = 0;
+        int mine_e = -1, mine_inverted = 0;
+#pragma omp for schedule(static, 256) nowait
+        for (int e = 0; e < tl->nelem; e++) {
+            double X[9], g[4][3], C[9];
+            ptu_tled_element_F(tl, e, u, X, g);
+            mine_inverted += !(ptu_det3(X) > tl->min_jacobian);
+            /* tr C bounds C's largest eigenvalue from above: most elements cannot beat the best. */
+            double tr = 0;
+            for (int k = 0; k < 9; k++) tr += X[k] * X[k];
+            if (!(tr > mine)) continue;
+            for (int a = 0; a < 3; a++)
+                for (int b = 0; b < 3; b++) C[3 * a + b] = X[a] * X[b] + X[3 + a] * X[3 + b] + X[6 + a] * X[6 + b];
+            double l = largest_eigenvalue(C);
+            if (l > mine) mine = l, mine_e = e;
+        }
+#pragma omp critical
+        {
+            inverted += mine_inverted;
+            if (mine_e >= 0 && (mine > best || (mine == best && mine_e < best_e))) best = mine, best_e = mine_e;
         }
     }
+    out->max_stretch_elem = best_e;
     out->max_stretch = sqrt(best);
     out->inverted = inverted;
     return PT_OK;

@@ -106,10 +106,10 @@ size_t tissue_clock_len(const pt_model *m)
 
 size_t tissue_arena_bytes(const pt_model *m)
 {
-    /* world positions and their previous values for the projection, the nodes it moved, the
-     * elements checked around them, whether each node was projected and its push on the body,
-     * the displacements of the nodes held to moving bones, and the start-of-step poses */
+    /* per node: world positions now and one substep earlier, the index of a node the projection
+     * moved, whether it was projected and its push on the body; per element: whether it was
+     * checked and its index in the list of those to check; the start-of-step poses */
     if (!m->tissues) return 0;
-    return (3 * 3 * sizeof(double) + sizeof(int) + 1 + sizeof(pt_wrench)) * tissue_node_len(m) + tissue_elem_len(m) +
-           7 * sizeof(double) * (size_t)m->nbody + 512;
+    return (6 * sizeof(double) + sizeof(int) + 1 + sizeof(pt_wrench)) * tissue_node_len(m) +
+           (1 + sizeof(int)) * tissue_elem_len(m) + 7 * sizeof(double) * (size_t)m->nbody + 512;
 }

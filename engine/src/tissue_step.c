@@ -86,23 +86,34 @@ static pt_tissue_body body_at(const pt_model *m, const pt_data *d, const pt_tiss
     return tb;
 }
 
-/* Whether an element around node n has inverted (J <= min_jacobian) at displacements u. */
-static int around_inverted(const pt_tled_model *tl, const double *u, int n, unsigned char *checked)
+/* Below this many elements to check, the inversion test stays on the calling thread. */
+#define TISSUE_PARALLEL_MIN_CHECKS 512
+
+/* Whether an element around the moved nodes has inverted (J <= min_jacobian) at displacements
+ * u. Each element is tested once, though it may have several moved corners; the list of them
+ * (in around) is built in order and tested on all threads. */
+static int around_inverted(const pt_tled_model *tl, const double *u, const int *moved, int nmoved,
+                           unsigned char *checked, int *around)
 {
-    for (int s = tl->slot_ptr[n]; s < tl->slot_ptr[n + 1]; s++) {
-        int e = (tl->slot[s] / 3) % tl->nelem;
-        if (checked[e]) continue;
-        checked[e] = 1;
-        if (!(ptu_tled_element_J(tl, e, u) > tl->min_jacobian)) return 1;
-    }
-    return 0;
+    memset(checked, 0, (size_t)tl->nelem);
+    int n = 0;
+    for (int k = 0; k < nmoved; k++)
+        for (int s = tl->slot_ptr[moved[k]]; s < tl->slot_ptr[moved[k] + 1]; s++) {
+            int e = (tl->slot[s] / 3) % tl->nelem;
+            if (!checked[e]) checked[e] = 1, around[n++] = e;
+        }
+    int bad = 0;
+#pragma omp parallel for reduction(| : bad) schedule(static) if (n >= TISSUE_PARALLEL_MIN_CHECKS)
+    for (int k = 0; k < n; k++) bad |= !(ptu_tled_element_J(tl, around[k], u) > tl->min_jacobian);
+    return bad;
 }
 
 /* Work space of the projection, from the arena: world positions now and one substep earlier, the
- * nodes it moved, the elements checked around them and the nodes' pushes on the body. */
+ * nodes it moved, the elements checked around them and their list, and the nodes' pushes on
+ * the body. */
 typedef struct {
     double *x, *xp;
-    int *moved;
+    int *moved, *around;
     unsigned char *checked;
     pt_tissue_project_work nodes;
 } projection_work;
@@ -114,6 +125,7 @@ static projection_work take_projection_work(pt_data *d, const pt_tled_model *tl)
     w.xp = arena_take(d, 3 * sizeof(double) * (size_t)tl->nnode);
     w.moved = arena_take(d, sizeof(int) * (size_t)tl->nnode);
     w.checked = arena_take(d, (size_t)tl->nelem);
+    w.around = arena_take(d, sizeof(int) * (size_t)tl->nelem);
     w.nodes.projected = arena_take(d, (size_t)tl->nnode);
     w.nodes.reaction = arena_take(d, sizeof(pt_wrench) * (size_t)tl->nnode);
     return w;
@@ -131,7 +143,6 @@ static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_t
     const int n = tl->nnode;
     double *x = work->x, *xp = work->xp;
     int *moved = work->moved;
-    unsigned char *checked = work->checked;
     double *u = d->tissue_u + 3 * (size_t)t->node_adr, *up = d->tissue_u_prev + 3 * (size_t)t->node_adr;
     for (int i = 0; i < 3 * n; i++) x[i] = tl->x0[i] + u[i], xp[i] = tl->x0[i] + up[i];
     pt_tissue_contact_params cp = {friction};
@@ -156,9 +167,7 @@ static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_t
             moment = ptu_v3_madd(moment, ptu_v3_load(xi), tl->mass[i]);
         }
         /* once every moved node is in place */
-        /* each element once, though it may have several moved corners */
-        if (nmoved) memset(checked, 0, (size_t)tl->nelem);
-        for (int k = 0; k < nmoved && !bad; k++) bad = around_inverted(tl, u, moved[k], checked);
+        if (nmoved && !bad) bad = around_inverted(tl, u, moved, nmoved, work->checked, work->around);
         if (last && mass > 0) {
             c[6] = mass;
             ptu_v3_store(c + 7, ptu_v3_scale(moment, 1.0 / mass));

@@ -4,6 +4,7 @@
 #include "tissue_model.h"
 
 #include <math.h>
+#include <omp.h>
 #include <string.h>
 
 static int contains(const char *hay, const char *needle) { return strstr(hay, needle) != NULL; }
@@ -151,5 +152,54 @@ static void mass_scaling_choice(void)
     CHECK_MSG(scale[1] > 1 && scale[1] < scale[0], "selective %g, uniform %g", scale[1], scale[0]);
 }
 
+/* On a mesh large enough to share among threads (8960 elements), the strain summary is the same
+ * on two threads as on one, to the bit and the element. u_x = a x^3 / (3 x_max) stretches by
+ * 1 + a x^2 / x_max, most at both ends of the block, which the two threads hold. The largest
+ * element stretch lies between that at the end elements' inner sides and at the block's ends.
+ * With one node pushed through the layer above it, elements invert, counted alike. */
+static void strain_summary_is_the_same_on_any_thread_count(void)
+{
+    pt_model *m = scene_compile("{\"bodies\": [" BALL "], \"tissues\": [{\"name\": \"pf\", \"box\": {\"lo_m\": [-0.07, 0, -0.08], "
+                                "\"hi_m\": [0.07, 0.02, 0.08], \"cells\": [14, 8, 16]}}]}");
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    pt_tissue_info ti;
+    pt_tissue_get(m, 0, &ti);
+    CHECK_EQ_INT(ti.nelem, 14 * 8 * 16 * 5);
+    CHECK(ti.nelem >= m->tissues->tissue[0].tled.parallel_min_elems);
+    const double a = 2.0, xmax = 0.07, h = 0.01; /* 1/m: 1.14 at the ends; m */
+    double *u = d->tissue_u;
+    int mid = -1;
+    for (int n = 0; n < ti.nnode; n++) {
+        const double *x = ti.x0 + 3 * n;
+        u[3 * n] = a * x[0] * x[0] * x[0] / (3 * xmax);
+        u[3 * n + 1] = 1e-4 * sin(40 * x[2]);
+        if (fabs(x[0]) < 1e-9 && fabs(x[1] - 0.01) < 1e-9 && fabs(x[2]) < 1e-9) mid = n;
+    }
+    int threads = omp_get_max_threads();
+    pt_tissue_strain one, two;
+    for (int pushed = 0; pushed < 2; pushed++) {
+        if (pushed && mid >= 0) u[3 * mid + 1] += 0.02;
+        omp_set_num_threads(1);
+        pt_tissue_strain_get(m, d, 0, &one);
+        omp_set_num_threads(2);
+        pt_tissue_strain_get(m, d, 0, &two);
+        CHECK_EQ_INT(two.inverted, one.inverted);
+        CHECK_EQ_INT(two.max_stretch_elem, one.max_stretch_elem);
+        CHECK_MSG(two.max_stretch == one.max_stretch, "%.17g against %.17g", two.max_stretch, one.max_stretch);
+        if (!pushed) {
+            CHECK_EQ_INT(one.inverted, 0);
+            CHECK_MSG(one.max_stretch > 1 + a * (xmax - h) * (xmax - h) / xmax && one.max_stretch < 1 + a * xmax + 1e-3,
+                      "%.6f", one.max_stretch);
+        }
+    }
+    omp_set_num_threads(threads);
+    CHECK(mid >= 0);
+    CHECK(one.inverted > 0);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
 CHECK_MAIN("tissue_spec", CASE(section_errors_name_their_paths), CASE(build_errors_name_the_tissue),
-           CASE(runtime_parameters_and_info), CASE(element_choice), CASE(mass_scaling_choice))
+           CASE(runtime_parameters_and_info), CASE(element_choice), CASE(mass_scaling_choice),
+           CASE(strain_summary_is_the_same_on_any_thread_count))
