@@ -83,7 +83,7 @@ sys.exit(0 if ok else 1)"; then
 # the reports stay valid JSON whatever the scenario's path holds (quotes, backslashes, tabs)
 odd="$tmp/odd \"quoted\" back\\slash	tab.json"
 cp assets/scenarios/neck-bench.json "$odd"
-if "$partus" run "$odd" --duration 0.1 --out "$tmp/odd" >/dev/null 2>&1 \
+if PARTUS_DATA_DIR="$PWD/assets/data" "$partus" run "$odd" --duration 0.1 --out "$tmp/odd" >/dev/null 2>&1 \
    && /usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1]+'/summary.json')); e=json.load(open(sys.argv[1]+'/events.json')); sys.exit(0 if s['scenario_file']==sys.argv[2] and s['steps']==100 and e['delivered'] is False else 1)" "$tmp/odd" "$odd"; then
   pass reports_escape_the_scenario_path; else fail reports_escape_the_scenario_path "$(cat "$tmp/odd/summary.json" 2>/dev/null)"; fi
 
