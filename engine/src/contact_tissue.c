@@ -1,7 +1,6 @@
 /* Projection contact of tissue nodes against a rigid body. */
 #include "contact_tissue.h"
 
-#include <omp.h>
 
 typedef struct { pt_vec3 p; } point_obj;
 
@@ -54,14 +53,20 @@ static void body_query_init(const pt_tissue_body *b, body_query *q)
     }
 }
 
+/* Node i's world position: x0 + u, or u alone when there is no reference (x0 NULL). */
+static inline pt_vec3 node_at(const double *x0, const double *u, int i)
+{
+    pt_vec3 v = ptu_v3_load(u + 3 * i);
+    return x0 ? ptu_v3_add(ptu_v3_load(x0 + 3 * i), v) : v;
+}
+
 /* Whether node i is free and within the body's world box: the cheap test most nodes fail. The
  * six comparisons are combined without branches, which the nodes' layout would mispredict. */
-static inline int candidate(const body_query *q, const unsigned char *fixed, const double *x, int i)
+static inline int candidate(const body_query *q, const unsigned char *fixed, pt_vec3 v, int i)
 {
     if (fixed && fixed[i]) return 0;
-    const double *v = x + 3 * i;
-    int out = (v[0] < q->lo[0]) | (v[0] > q->hi[0]) | (v[1] < q->lo[1]) | (v[1] > q->hi[1]) | (v[2] < q->lo[2]) |
-              (v[2] > q->hi[2]);
+    int out = (v.x < q->lo[0]) | (v.x > q->hi[0]) | (v.y < q->lo[1]) | (v.y > q->hi[1]) | (v.z < q->lo[2]) |
+              (v.z > q->hi[2]);
     return !out;
 }
 
@@ -93,25 +98,25 @@ static int inside(const pt_tissue_body *b, const body_query *bq, pt_vec3 x, pt_v
     return 1;
 }
 
-/* Moves node i of x onto the body's surface when it lies inside, and puts its push on the body
- * into *r; returns whether it did. Writes node i and *r only. */
-static int project_node(const pt_tissue_contact_params *p, const pt_tissue_body *b, const body_query *q, int i,
-                        double *x, const double *x_prev, const double *mass, double dt, pt_wrench *r)
+/* Moves node i onto the body's surface when it lies inside, and puts its push on the body into
+ * *r; returns whether it did. Writes node i's displacement and *r only. */
+static int project_node(const pt_tissue_contact_params *p, const pt_tissue_body *b, const body_query *q,
+                        const pt_tissue_nodes *t, int i, double dt, pt_wrench *r)
 {
     const pt_contact_body *mb = &b->motion;
-    pt_vec3 xi = ptu_v3_load(x + 3 * i), n;
+    pt_vec3 xi = node_at(t->x0, t->u, i), n;
     double depth;
-    if (!inside(b, q, xi, &n, &depth)) return 0;
+    if (!candidate(q, t->fixed, xi, i) || !inside(b, q, xi, &n, &depth)) return 0;
     pt_vec3 xs = ptu_v3_madd(xi, n, depth);
     /* Slip over the surface during the step, relative to the surface's own motion. */
     pt_vec3 surf = ptu_v3_add(mb->vel, ptu_v3_cross(mb->angvel, ptu_v3_sub(xs, mb->pos)));
-    pt_vec3 rel = ptu_v3_sub(ptu_v3_sub(xs, ptu_v3_load(x_prev + 3 * i)), ptu_v3_scale(surf, dt));
+    pt_vec3 rel = ptu_v3_sub(ptu_v3_sub(xs, node_at(t->x0, t->u_prev, i)), ptu_v3_scale(surf, dt));
     pt_vec3 slip = ptu_v3_madd(rel, n, -ptu_v3_dot(rel, n));
     double s = ptu_v3_norm(slip), limit = p->friction * depth;
     pt_vec3 xf = s <= limit ? ptu_v3_sub(xs, slip) : ptu_v3_madd(xs, slip, -limit / s);
-    ptu_v3_store(x + 3 * i, xf);
+    ptu_v3_store(t->u + 3 * i, t->x0 ? ptu_v3_sub(xf, ptu_v3_load(t->x0 + 3 * i)) : xf);
     /* The node was pushed by m dx / dt^2; the body feels the opposite. */
-    r->force = ptu_v3_scale(ptu_v3_sub(xf, xi), -mass[i] * (1.0 / (dt * dt)));
+    r->force = ptu_v3_scale(ptu_v3_sub(xf, xi), -t->mass[i] * (1.0 / (dt * dt)));
     r->torque = ptu_v3_cross(ptu_v3_sub(xs, mb->pos), r->force);
     return 1;
 }
@@ -128,34 +133,30 @@ int ptu_tissue_project(const pt_tissue_contact_params *p, const pt_tissue_body *
 {
     body_query q;
     body_query_init(b, &q);
+    const pt_tissue_nodes t = {nnode, NULL, x, x_prev, mass, fixed};
     int count = 0;
     for (int i = 0; i < nnode; i++) {
         pt_wrench r;
-        if (!candidate(&q, fixed, x, i) || !project_node(p, b, &q, i, x, x_prev, mass, dt, &r)) continue;
+        if (!project_node(p, b, &q, &t, i, dt, &r)) continue;
         add_reaction(on_body, &r);
         count++;
     }
     return count;
 }
 
-int ptu_tissue_project_parallel(const pt_tissue_contact_params *p, const pt_tissue_body *b, int nnode, double *x,
-                                const double *x_prev, const double *mass, const unsigned char *fixed, double dt,
-                                const pt_tissue_project_work *work, pt_wrench *on_body)
+int ptu_tissue_project_nodes(const pt_tissue_contact_params *p, const pt_tissue_body *b, const pt_tissue_nodes *t,
+                             double dt, const pt_tissue_project_work *work, pt_wrench *on_body)
 {
-    /* On one thread the sum in node order needs no second pass. */
-    if (nnode < PT_TISSUE_PROJECT_PARALLEL_MIN_NODES || omp_get_max_threads() == 1)
-        return ptu_tissue_project(p, b, nnode, x, x_prev, mass, fixed, dt, on_body);
     body_query q;
     body_query_init(b, &q);
     unsigned char *projected = work->projected;
     pt_wrench *reaction = work->reaction;
     /* Nodes inside the body, the costly ones, lie together: small chunks spread them. */
-#pragma omp parallel for schedule(dynamic, 64)
-    for (int i = 0; i < nnode; i++)
-        projected[i] = candidate(&q, fixed, x, i) && project_node(p, b, &q, i, x, x_prev, mass, dt, &reaction[i]);
+#pragma omp parallel for schedule(dynamic, 64) if (t->nnode >= PT_TISSUE_PROJECT_PARALLEL_MIN_NODES)
+    for (int i = 0; i < t->nnode; i++) projected[i] = project_node(p, b, &q, t, i, dt, &reaction[i]);
     /* Summed in node order, as ptu_tissue_project does, whatever thread moved each node. */
     int count = 0;
-    for (int i = 0; i < nnode; i++) {
+    for (int i = 0; i < t->nnode; i++) {
         if (!projected[i]) continue;
         add_reaction(on_body, &reaction[i]);
         count++;

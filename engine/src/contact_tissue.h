@@ -39,7 +39,17 @@ int ptu_tissue_project(const pt_tissue_contact_params *p, const pt_tissue_body *
                        const double *x_prev, const double *mass, const unsigned char *fixed, double dt,
                        pt_wrench *on_body);
 
-/* Work space of ptu_tissue_project_parallel, the caller's, nnode entries each. */
+/* A tissue's nodes for ptu_tissue_project_nodes: world positions x0 + u, with u updated in place. */
+typedef struct {
+    int nnode;
+    const double *x0;            /* nnode x 3 reference positions (m), or NULL: u holds the positions */
+    double *u;                   /* nnode x 3 displacements from x0 (m) */
+    const double *u_prev;        /* u one step earlier, for friction */
+    const double *mass;          /* nnode nodal masses, kg */
+    const unsigned char *fixed;  /* nnode flags of prescribed nodes, left alone; or NULL */
+} pt_tissue_nodes;
+
+/* Work space of ptu_tissue_project_nodes, the caller's, nnode entries each. */
 typedef struct {
     unsigned char *projected; /* whether the node was inside the body and moved */
     pt_wrench *reaction;      /* the node's push on the body, torque about motion.pos; set where projected */
@@ -49,12 +59,13 @@ typedef struct {
  * cost about what the second thread saves. */
 #define PT_TISSUE_PROJECT_PARALLEL_MIN_NODES 2048
 
-/* ptu_tissue_project with the nodes shared among the OpenMP threads (from
- * PT_TISSUE_PROJECT_PARALLEL_MIN_NODES nodes and two threads up; else it is ptu_tissue_project).
- * The reactions are summed in node order afterwards, so x, *on_body and the count are those of
- * ptu_tissue_project, bit for bit, for any number of threads. Allocates nothing. */
-int ptu_tissue_project_parallel(const pt_tissue_contact_params *p, const pt_tissue_body *b, int nnode, double *x,
-                                const double *x_prev, const double *mass, const unsigned char *fixed, double dt,
-                                const pt_tissue_project_work *work, pt_wrench *on_body);
+/* ptu_tissue_project on a tissue's displacements, which saves the caller a copy of every node's
+ * position, with the nodes shared among the OpenMP threads from
+ * PT_TISSUE_PROJECT_PARALLEL_MIN_NODES nodes up. Flags the nodes it moved in work->projected.
+ * The reactions are summed in node order afterwards, so the displacements, *on_body and the count
+ * are the same, bit for bit, for any number of threads; with x0 NULL they are ptu_tissue_project's.
+ * Allocates nothing. */
+int ptu_tissue_project_nodes(const pt_tissue_contact_params *p, const pt_tissue_body *b, const pt_tissue_nodes *t,
+                             double dt, const pt_tissue_project_work *work, pt_wrench *on_body);
 
 #endif

@@ -71,6 +71,9 @@ static double largest_eigenvalue(const double A[9])
     return q + 2.0 * p * cos(phi);
 }
 
+/* Elements whose stretch bounds and volume ratios are computed together: the threads' shares. */
+#define STRAIN_BLOCK 256
+
 int pt_tissue_strain_get(const pt_model *m, const pt_data *d, int i, pt_tissue_strain *out)
 {
     *out = (pt_tissue_strain){NAN, -1, -1};
@@ -79,26 +82,31 @@ int pt_tissue_strain_get(const pt_model *m, const pt_data *d, int i, pt_tissue_s
     const double *u = pt_tissue_displacement(m, d, i);
     double best = 0;
     int inverted = 0, best_e = -1;
+    const int nblk = (tl->nelem + STRAIN_BLOCK - 1) / STRAIN_BLOCK;
     /* Each thread keeps its largest (the first element of it, in its share), and the largest of
      * those wins, the lowest element on a tie: the serial loop's answer for any thread count. The
-     * shares interleave: the eigenvalues skipped depend on where the stretched elements lie. */
+     * shares interleave: the eigenvalues skipped depend on where the stretched elements lie. An
+     * element whose bound cannot beat the best is skipped, which leaves the answer as it is. */
 #pragma omp parallel if (tl->nelem >= tl->parallel_min_elems)
     {
         double mine = 0;
         int mine_e = -1, mine_inverted = 0;
-#pragma omp for schedule(static, 256) nowait
-        for (int e = 0; e < tl->nelem; e++) {
-            double X[9], g[4][3], C[9];
-            ptu_tled_element_F(tl, e, u, X, g);
-            mine_inverted += !(ptu_det3(X) > tl->min_jacobian);
-            /* tr C bounds C's largest eigenvalue from above: most elements cannot beat the best. */
-            double tr = 0;
-            for (int k = 0; k < 9; k++) tr += X[k] * X[k];
-            if (!(tr > mine)) continue;
-            for (int a = 0; a < 3; a++)
-                for (int b = 0; b < 3; b++) C[3 * a + b] = X[a] * X[b] + X[3 + a] * X[3 + b] + X[6 + a] * X[6 + b];
-            double l = largest_eigenvalue(C);
-            if (l > mine) mine = l, mine_e = e;
+#pragma omp for schedule(static, 1) nowait
+        for (int blk = 0; blk < nblk; blk++) {
+            int e0 = blk * STRAIN_BLOCK, n = tl->nelem - e0 < STRAIN_BLOCK ? tl->nelem - e0 : STRAIN_BLOCK;
+            double bound[STRAIN_BLOCK], J[STRAIN_BLOCK];
+            ptu_tled_stretch_bound_block(tl, u, e0, n, bound, J);
+            for (int k = 0; k < n; k++) {
+                mine_inverted += !(J[k] > tl->min_jacobian);
+                if (!(bound[k] > mine)) continue;
+                double X[9], g[4][3], C[9];
+                ptu_tled_element_F(tl, e0 + k, u, X, g);
+                for (int a = 0; a < 3; a++)
+                    for (int b = 0; b < 3; b++)
+                        C[3 * a + b] = X[a] * X[b] + X[3 + a] * X[3 + b] + X[6 + a] * X[6 + b];
+                double l = largest_eigenvalue(C);
+                if (l > mine) mine = l, mine_e = e0 + k;
+            }
         }
 #pragma omp critical
         {

@@ -108,11 +108,9 @@ static int around_inverted(const pt_tled_model *tl, const double *u, const int *
     return bad;
 }
 
-/* Work space of the projection, from the arena: world positions now and one substep earlier, the
- * nodes it moved, the elements checked around them and their list, and the nodes' pushes on
- * the body. */
+/* Work space of the projection, from the arena: the nodes it moved, the elements checked around
+ * them and their list, and the nodes' pushes on the body. */
 typedef struct {
-    double *x, *xp;
     int *moved, *around;
     unsigned char *checked;
     pt_tissue_project_work nodes;
@@ -121,8 +119,6 @@ typedef struct {
 static projection_work take_projection_work(pt_data *d, const pt_tled_model *tl)
 {
     projection_work w;
-    w.x = arena_take(d, 3 * sizeof(double) * (size_t)tl->nnode);
-    w.xp = arena_take(d, 3 * sizeof(double) * (size_t)tl->nnode);
     w.moved = arena_take(d, sizeof(int) * (size_t)tl->nnode);
     w.checked = arena_take(d, (size_t)tl->nelem);
     w.around = arena_take(d, sizeof(int) * (size_t)tl->nelem);
@@ -140,34 +136,29 @@ static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_t
                     const double *pose0, double frac, double hs, double weight, int last, const projection_work *work)
 {
     int bad = 0;
-    const int n = tl->nnode;
-    double *x = work->x, *xp = work->xp;
-    int *moved = work->moved;
-    double *u = d->tissue_u + 3 * (size_t)t->node_adr, *up = d->tissue_u_prev + 3 * (size_t)t->node_adr;
-    for (int i = 0; i < 3 * n; i++) x[i] = tl->x0[i] + u[i], xp[i] = tl->x0[i] + up[i];
+    double *u = d->tissue_u + 3 * (size_t)t->node_adr;
+    const pt_tissue_nodes nodes = {tl->nnode, tl->x0, u, d->tissue_u_prev + 3 * (size_t)t->node_adr, tl->mass,
+                                   tl->dmask};
+    const unsigned char *projected = work->nodes.projected;
     pt_tissue_contact_params cp = {friction};
     for (int j = 0; j < t->nbody; j++) {
         pt_tissue_body tb = body_at(m, d, t, j, pose0, frac);
         pt_wrench w = {{0, 0, 0}, {0, 0, 0}};
         double *c = &d->tissue_contact[(size_t)(t->contact_adr + j) * PT_TISSUE_CONTACT_STRIDE];
-        if (ptu_tissue_project_parallel(&cp, &tb, n, x, xp, tl->mass, tl->dmask, hs, &work->nodes, &w) == 0) continue;
+        if (ptu_tissue_project_nodes(&cp, &tb, &nodes, hs, &work->nodes, &w) == 0) continue;
         ptu_v3_store(c, ptu_v3_madd(ptu_v3_load(c), w.force, weight));
         ptu_v3_store(c + 3, ptu_v3_madd(ptu_v3_load(c + 3), w.torque, weight));
         double mass = 0;
         pt_vec3 moment = {0, 0, 0};
         int nmoved = 0;
-        for (int i = 0; i < n; i++) {
-            const double *xi = x + 3 * i;
-            double *ui = u + 3 * i;
-            const double *x0 = tl->x0 + 3 * i;
-            if (xi[0] == x0[0] + ui[0] && xi[1] == x0[1] + ui[1] && xi[2] == x0[2] + ui[2]) continue;
-            for (int k = 0; k < 3; k++) ui[k] = xi[k] - x0[k];
-            moved[nmoved++] = i;
+        for (int i = 0; i < tl->nnode; i++) {
+            if (!projected[i]) continue;
+            work->moved[nmoved++] = i;
             mass += tl->mass[i];
-            moment = ptu_v3_madd(moment, ptu_v3_load(xi), tl->mass[i]);
+            moment = ptu_v3_madd(moment, ptu_v3_add(ptu_v3_load(tl->x0 + 3 * i), ptu_v3_load(u + 3 * i)), tl->mass[i]);
         }
         /* once every moved node is in place */
-        if (nmoved && !bad) bad = around_inverted(tl, u, moved, nmoved, work->checked, work->around);
+        if (!bad) bad = around_inverted(tl, u, work->moved, nmoved, work->checked, work->around);
         if (last && mass > 0) {
             c[6] = mass;
             ptu_v3_store(c + 7, ptu_v3_scale(moment, 1.0 / mass));

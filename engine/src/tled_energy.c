@@ -26,6 +26,29 @@ void ptu_tled_element_F(const pt_tled_model *m, int e, const double *u, double X
     }
 }
 
+__attribute__((target_clones("avx512f", "avx2", "default"))) void
+ptu_tled_stretch_bound_block(const pt_tled_model *m, const double *restrict u, int e0, int n,
+                             double *restrict bound, double *restrict J)
+{
+    const int ne = m->nelem;
+    const int *restrict en = m->elem;
+    const double *restrict g = m->dhdx;
+#pragma omp simd
+    for (int k = 0; k < n; k++) {
+        int e = e0 + k;
+        PT_TLED_GRADIENT();
+        double c00 = X00 * X00 + X10 * X10 + X20 * X20, c11 = X01 * X01 + X11 * X11 + X21 * X21;
+        double c22 = X02 * X02 + X12 * X12 + X22 * X22, c01 = X00 * X01 + X10 * X11 + X20 * X21;
+        double c02 = X00 * X02 + X10 * X12 + X20 * X22, c12 = X01 * X02 + X11 * X12 + X21 * X22;
+        /* The eigenvalues of a symmetric 3x3 matrix lie within sqrt(2/3) |dev C| of their mean
+         * (Laguerre-Samuelson); the margin covers the rounding of both sides. */
+        double q = (c00 + c11 + c22) / 3.0, a = c00 - q, b = c11 - q, c = c22 - q;
+        double dev2 = a * a + b * b + c * c + 2.0 * (c01 * c01 + c02 * c02 + c12 * c12);
+        bound[k] = (q + sqrt(dev2 * (2.0 / 3.0))) * (1.0 + 1e-12) + 1e-12;
+        J[k] = X00 * (X11 * X22 - X12 * X21) - X01 * (X10 * X22 - X12 * X20) + X02 * (X10 * X21 - X11 * X20);
+    }
+}
+
 double ptu_tled_element_J(const pt_tled_model *m, int e, const double *u)
 {
     double X[9], g[4][3];

@@ -8,19 +8,6 @@
 /* Elements per block: the block's intermediate values stay in L1. */
 #define BLK 128
 
-/* Adds corner a's part of F = I + sum_a (u_a - u_3) (dh_a/dX)^T to X00..X22 of element e, for
- * the loops below that name u, en, g, ne, e and u3x..u3z. Written out: the vectoriser handles a
- * loop nest with one inner loop at most. */
-#define PT_TLED_CORNER(a)                                                                          \
-    do {                                                                                         \
-        int na = en[(a) * ne + e];                                                               \
-        double dx = u[3 * na] - u3x, dy = u[3 * na + 1] - u3y, dz = u[3 * na + 2] - u3z;         \
-        double gx = g[(3 * (a)) * ne + e], gy = g[(3 * (a) + 1) * ne + e], gz = g[(3 * (a) + 2) * ne + e]; \
-        X00 += dx * gx, X01 += dx * gy, X02 += dx * gz;                                          \
-        X10 += dy * gx, X11 += dy * gy, X12 += dy * gz;                                          \
-        X20 += dz * gx, X21 += dz * gy, X22 += dz * gz;                                          \
-    } while (0)
-
 /* Both loops vectorise (omp simd); the clones pick the widest vector unit at load time. The
  * same operations run in every lane and in the scalar remainder (no contraction: ISO C mode
  * compiles with -ffp-contract=off), so results do not depend on where a block starts.
@@ -44,12 +31,7 @@ static inline __attribute__((always_inline)) int element_block_impl(const pt_tle
 #pragma omp simd
     for (int k = 0; k < n; k++) {
         int e = e0 + k;
-        int n3 = en[3 * ne + e];
-        double u3x = u[3 * n3], u3y = u[3 * n3 + 1], u3z = u[3 * n3 + 2];
-        double X00 = 1, X01 = 0, X02 = 0, X10 = 0, X11 = 1, X12 = 0, X20 = 0, X21 = 0, X22 = 1;
-        PT_TLED_CORNER(0);
-        PT_TLED_CORNER(1);
-        PT_TLED_CORNER(2);
+        PT_TLED_GRADIENT();
         double J = X00 * (X11 * X22 - X12 * X21) - X01 * (X10 * X22 - X12 * X20) + X02 * (X10 * X21 - X11 * X20);
         /* J^(1/3) by three Halley steps from the tangent at 1: full precision for J in [0.5, 2];
          * other J are redone below with cbrt. */
@@ -165,12 +147,7 @@ volume_block(const pt_tled_model *m, const double *restrict u, double *restrict 
 #pragma omp simd
     for (int k = 0; k < n; k++) {
         int e = e0 + k;
-        int n3 = en[3 * ne + e];
-        double u3x = u[3 * n3], u3y = u[3 * n3 + 1], u3z = u[3 * n3 + 2];
-        double X00 = 1, X01 = 0, X02 = 0, X10 = 0, X11 = 1, X12 = 0, X20 = 0, X21 = 0, X22 = 1;
-        PT_TLED_CORNER(0);
-        PT_TLED_CORNER(1);
-        PT_TLED_CORNER(2);
+        PT_TLED_GRADIENT();
         double J = X00 * (X11 * X22 - X12 * X21) - X01 * (X10 * X22 - X12 * X20) + X02 * (X10 * X21 - X11 * X20);
         double q = 0.25 * vol[e] * (J - 1.0);
         fe[3 * e] = q;

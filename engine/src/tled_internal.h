@@ -18,6 +18,31 @@ void ptu_tled_element_F(const pt_tled_model *m, int e, const double *u, double X
 /* Volume ratio J = det F of element e at displacements u. */
 double ptu_tled_element_J(const pt_tled_model *m, int e, const double *u);
 
+/* An upper bound of the largest eigenvalue of C = F^T F, and det F, of the n elements from e0 at
+ * displacements u, vectorised. J is ptu_det3 of ptu_tled_element_F's gradient, to the last bit;
+ * the bound is not below the largest eigenvalue computed from that gradient. */
+void ptu_tled_stretch_bound_block(const pt_tled_model *m, const double *u, int e0, int n, double *bound, double *J);
+
+/* Declares X00..X22, the deformation gradient F = I + sum_a (u_a - u_3) (dh_a/dX)^T of element e,
+ * in the element loops that name u, en (the corners), g (dh/dX), ne and e. Written out: the
+ * vectoriser handles a loop nest with one inner loop at most. */
+#define PT_TLED_CORNER(a)                                                                          \
+    do {                                                                                         \
+        int na = en[(a) * ne + e];                                                               \
+        double dx = u[3 * na] - u3x, dy = u[3 * na + 1] - u3y, dz = u[3 * na + 2] - u3z;         \
+        double gx = g[(3 * (a)) * ne + e], gy = g[(3 * (a) + 1) * ne + e], gz = g[(3 * (a) + 2) * ne + e]; \
+        X00 += dx * gx, X01 += dx * gy, X02 += dx * gz;                                          \
+        X10 += dy * gx, X11 += dy * gy, X12 += dy * gz;                                          \
+        X20 += dz * gx, X21 += dz * gy, X22 += dz * gz;                                          \
+    } while (0)
+#define PT_TLED_GRADIENT()                                                                         \
+    int n3 = en[3 * ne + e];                                                                     \
+    double u3x = u[3 * n3], u3y = u[3 * n3 + 1], u3z = u[3 * n3 + 2];                            \
+    double X00 = 1, X01 = 0, X02 = 0, X10 = 0, X11 = 1, X12 = 0, X20 = 0, X21 = 0, X22 = 1;     \
+    PT_TLED_CORNER(0);                                                                           \
+    PT_TLED_CORNER(1);                                                                           \
+    PT_TLED_CORNER(2)
+
 /* The isochoric Neo-Hookean energy mu/2 (J^-2/3 I1 - 3) is singular at J = 0. Below this volume
  * ratio J^-2/3 is continued by its tangent line, so the energy stays C1 and its force bounded
  * through J = 0: an element crushed flat or through itself (between a fetal head and bone)

@@ -197,14 +197,16 @@ static void distance_field_of_sphere(void)
 }
 
 /* A slab of 4440 nodes (above the parallel threshold) pressed by an ellipsoid, a box, the
- * ellipsoid's mesh and that mesh with a distance field, each moving and turned: the projection
- * on two threads, summed afterwards in node order, moves the same nodes to the same places and
- * gives the same wrench to the last bit as the serial loop. */
+ * ellipsoid's mesh and that mesh with a distance field, each moving and turned. The projection
+ * of displacements on two threads, summed afterwards in node order, moves the same nodes to the
+ * same places and gives the same wrench to the last bit as on one thread; given positions (no
+ * reference), it is the serial position loop's answer, and its flags name the nodes it moved. */
 static void parallel_projection_matches_serial_bit_for_bit(void)
 {
     enum { SX = 37, SY = 4, SZ = 30, SN = SX * SY * SZ };
-    static double y0[3 * SN], ya[3 * SN], yb[3 * SN], yprev[3 * SN], m[SN];
-    static unsigned char fix[SN], projected[SN];
+    static double y0[3 * SN], ya[3 * SN], yb[3 * SN], yprev[3 * SN], m[SN], ref[3 * SN], ua[3 * SN], ub[3 * SN],
+        uprev[3 * SN];
+    static unsigned char fix[SN], projected[SN], projected1[SN];
     static pt_wrench reaction[SN];
     CHECK(SN >= PT_TISSUE_PROJECT_PARALLEL_MIN_NODES);
     int k = 0;
@@ -220,6 +222,11 @@ static void parallel_projection_matches_serial_bit_for_bit(void)
                 m[k] = 1e-4 * (1 + k % 7);
                 fix[k] = k % 17 == 0;
             }
+    /* A reference 3 mm below and displacements that bring the nodes back. */
+    for (int i = 0; i < 3 * SN; i++) {
+        ref[i] = y0[i] - (i % 3 == 1 ? 0.003 : 0.0);
+        uprev[i] = yprev[i] - ref[i];
+    }
     pt_convex e = {.type = PTT_CONVEX_ELLIPSOID, .size = {0.047, 0.05, 0.0575}};
     pt_convex bx = {.type = PTT_CONVEX_BOX, .size = {0.03, 0.02, 0.04}};
     pt_trimesh mesh;
@@ -229,7 +236,7 @@ static void parallel_projection_matches_serial_bit_for_bit(void)
     CHECK_EQ_INT(ptu_bvh_build(&t, &mesh, NULL, 0), 0);
     CHECK_EQ_INT(ptu_sdf_build(&sdf, &mesh, &t, 0.004, NULL, 0), 0);
     int threads = omp_get_max_threads();
-    omp_set_num_threads(2);
+    const pt_tissue_project_work work = {projected, reaction};
     for (int variant = 0; variant < 4; variant++) {
         const pt_convex *cv = variant == 0 ? &e : variant == 1 ? &bx : NULL;
         pt_vec3 c = {0.001, (cv == &bx ? 0.02 : 0.05) - 0.008, 0.002}; /* 8 mm into the slab */
@@ -238,15 +245,37 @@ static void parallel_projection_matches_serial_bit_for_bit(void)
         pt_tissue_contact_params p = {0.3};
         memcpy(ya, y0, sizeof y0);
         memcpy(yb, y0, sizeof y0);
-        pt_wrench wa = {{0, 0, 0}, {0, 0, 0}}, wb = wa;
+        pt_wrench wa = {{0, 0, 0}, {0, 0, 0}}, wb = wa, wc = wa, wd = wa;
         int na = ptu_tissue_project(&p, &b, SN, ya, yprev, m, fix, 1e-3, &wa);
-        int nb = ptu_tissue_project_parallel(&p, &b, SN, yb, yprev, m, fix, 1e-3,
-                                             &(pt_tissue_project_work){projected, reaction}, &wb);
+        omp_set_num_threads(2);
+        int nb = ptu_tissue_project_nodes(&p, &b, &(pt_tissue_nodes){SN, NULL, yb, yprev, m, fix}, 1e-3, &work, &wb);
         CHECK_MSG(na > 100, "variant %d projected only %d nodes", variant, na);
         CHECK_EQ_INT(nb, na);
         CHECK_MSG(memcmp(ya, yb, sizeof ya) == 0, "variant %d: node positions differ", variant);
         CHECK_MSG(memcmp(&wa, &wb, sizeof wa) == 0, "variant %d: wrench %.17g against %.17g", variant, wa.force.y,
                   wb.force.y);
+        int flagged = 0, flags_right = 1;
+        for (int i = 0; i < SN; i++) {
+            flagged += projected[i];
+            int moved = memcmp(ya + 3 * i, y0 + 3 * i, 3 * sizeof(double)) != 0;
+            flags_right &= projected[i] == moved;
+        }
+        CHECK_EQ_INT(flagged, na);
+        CHECK_MSG(flags_right, "variant %d: the flags are not the nodes that moved", variant);
+
+        for (int i = 0; i < 3 * SN; i++) ua[i] = ub[i] = y0[i] - ref[i];
+        omp_set_num_threads(1);
+        int nc = ptu_tissue_project_nodes(&p, &b, &(pt_tissue_nodes){SN, ref, ua, uprev, m, fix}, 1e-3, &work, &wc);
+        memcpy(projected1, projected, sizeof projected);
+        omp_set_num_threads(2);
+        int nd = ptu_tissue_project_nodes(&p, &b, &(pt_tissue_nodes){SN, ref, ub, uprev, m, fix}, 1e-3, &work, &wd);
+        CHECK_MSG(nc > 100 && abs(nc - na) <= na / 100, "variant %d: %d nodes from displacements, %d from positions",
+                  variant, nc, na);
+        CHECK_EQ_INT(nd, nc);
+        CHECK_MSG(memcmp(ua, ub, sizeof ua) == 0, "variant %d: displacements differ", variant);
+        CHECK_MSG(memcmp(projected1, projected, sizeof projected) == 0, "variant %d: flags differ", variant);
+        CHECK_MSG(memcmp(&wc, &wd, sizeof wc) == 0, "variant %d: wrench %.17g against %.17g", variant, wc.force.y,
+                  wd.force.y);
     }
     omp_set_num_threads(threads);
     ptu_sdf_free(&sdf);

@@ -5,6 +5,7 @@
 #include "partus/tled.h"
 #include "spec_tissue.h"
 #include "tled_gradient.h"
+#include "tled_internal.h"
 
 #include <math.h>
 #include <omp.h>
@@ -258,6 +259,72 @@ static void threads_bit_identical(void)
     }
     omp_set_num_threads(saved);
     free(ref);
+    pt_tled_model_free(&m);
+    pt_tetmesh_free(&mesh);
+}
+
+/* The largest eigenvalue of a symmetric positive 3x3 matrix by power iteration from every axis
+ * (the best of the three), a method independent of the engine's closed form. */
+static double power_largest(const double C[9])
+{
+    double best = 0;
+    for (int start = 0; start < 3; start++) {
+        double v[3] = {start == 0, start == 1, start == 2}, l = 0;
+        for (int it = 0; it < 2000; it++) {
+            double w[3];
+            for (int i = 0; i < 3; i++) w[i] = C[3 * i] * v[0] + C[3 * i + 1] * v[1] + C[3 * i + 2] * v[2];
+            l = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+            if (!(l > 0)) break;
+            for (int i = 0; i < 3; i++) v[i] = w[i] / l;
+        }
+        best = fmax(best, l);
+    }
+    return best;
+}
+
+/* The vectorised bound of the largest eigenvalue of C = F^T F holds for a stretched, sheared block
+ * with one element turned inside out, and is that eigenvalue where two principal stretches are
+ * equal (a pure stretch along x); the volume ratios are the scalar gradient's to the last bit,
+ * from any first element. */
+static void stretch_bounds_hold_and_volume_ratios_match(void)
+{
+    pt_tetmesh mesh;
+    pt_tled_model m;
+    loaded_block(&mesh, &m, 1);
+    double *u = malloc(sizeof(double) * 3 * m.nnode);
+    double bound[64], J[64];
+    for (int field = 0; field < 2; field++) {
+        for (int n = 0; n < m.nnode; n++) {
+            const double *x = mesh.node + 3 * n;
+            if (field == 0) {
+                u[3 * n] = 0.3 * x[0] * x[0] + 0.1 * x[1];
+                u[3 * n + 1] = -0.2 * x[1] + 0.05 * sin(7 * x[0]);
+                u[3 * n + 2] = 0.15 * x[0] * x[2];
+            } else {
+                u[3 * n] = 0.8 * x[0], u[3 * n + 1] = u[3 * n + 2] = 0;
+            }
+        }
+        if (field == 0) u[3 * m.elem[3 * m.nelem + 5] + 1] += 2.0; /* element 5's last corner, through its face */
+        int inverted = 0;
+        double worst_gap = 0;
+        for (int e0 = 0; e0 + 37 <= m.nelem; e0 += 37) {
+            ptu_tled_stretch_bound_block(&m, u, e0, 37, bound, J);
+            for (int k = 0; k < 37; k++) {
+                double X[9], g[4][3], C[9];
+                ptu_tled_element_F(&m, e0 + k, u, X, g);
+                for (int a = 0; a < 3; a++)
+                    for (int b = 0; b < 3; b++) C[3 * a + b] = X[a] * X[b] + X[3 + a] * X[3 + b] + X[6 + a] * X[6 + b];
+                double det = ptu_det3(X), l = power_largest(C);
+                inverted += !(det > 0);
+                CHECK_MSG(memcmp(&det, &J[k], sizeof det) == 0, "element %d: J %.17g against %.17g", e0 + k, det, J[k]);
+                CHECK_MSG(bound[k] >= l, "element %d: bound %.17g below the eigenvalue %.17g", e0 + k, bound[k], l);
+                worst_gap = fmax(worst_gap, (bound[k] - l) / l);
+            }
+        }
+        if (field == 0) CHECK(inverted > 0);
+        else CHECK_MSG(worst_gap < 1e-9, "uniaxial stretch: bound %.3g above the eigenvalue", worst_gap);
+    }
+    free(u);
     pt_tled_model_free(&m);
     pt_tetmesh_free(&mesh);
 }
@@ -696,7 +763,8 @@ static void scenario_tissue(void)
 }
 
 CHECK_MAIN("tled", CASE(compile_precomputes), CASE(rejects_bad_input), CASE(rigid_motion_is_force_free),
-           CASE(tangent_matches_finite_differences), CASE(threads_bit_identical), CASE(substeps_follow_critical_step),
+           CASE(tangent_matches_finite_differences), CASE(threads_bit_identical), CASE(stretch_bounds_hold_and_volume_ratios_match),
+           CASE(substeps_follow_critical_step),
            CASE(forces_are_the_energy_gradient_through_inversion),
            CASE(a_crushed_block_recovers), CASE(a_non_finite_value_rolls_back), CASE(a_runaway_rolls_back), CASE(mass_scaling_reports_factor),
            CASE(selective_mass_scaling_adds_mass_where_needed), CASE(boundary_conditions),
