@@ -15,10 +15,14 @@ static json_t *number(double v, int digits)
     return json_real(round(v * s) / s);
 }
 
+/* The document as a text file: ends with a newline, as `cat` and line tools expect. */
 static int dump(json_t *doc, const char *path)
 {
     if (!doc) return -1;
-    int rc = json_dump_file(doc, path, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(12));
+    FILE *f = fopen(path, "w");
+    int rc = f ? json_dumpf(doc, f, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(12)) : -1;
+    if (f && (fputc('\n', f) == EOF || rc != 0)) rc = -1;
+    if (f && fclose(f) != 0) rc = -1;
     json_decref(doc);
     return rc;
 }

@@ -87,6 +87,11 @@ if PARTUS_DATA_DIR="$PWD/assets/data" "$partus" run "$odd" --duration 0.1 --out 
    && /usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1]+'/summary.json')); e=json.load(open(sys.argv[1]+'/events.json')); sys.exit(0 if s['scenario_file']==sys.argv[2] and s['steps']==100 and e['delivered'] is False else 1)" "$tmp/odd" "$odd"; then
   pass reports_escape_the_scenario_path; else fail reports_escape_the_scenario_path "$(cat "$tmp/odd/summary.json" 2>/dev/null)"; fi
 
+# the reports are text files: each ends with a newline
+if [ "$(tail -c 1 "$tmp/odd/summary.json" | od -An -c | tr -d ' ')" = '\n' ] \
+   && [ "$(tail -c 1 "$tmp/odd/events.json" | od -An -c | tr -d ' ')" = '\n' ]; then
+  pass reports_end_with_a_newline; else fail reports_end_with_a_newline "$(tail -c 20 "$tmp/odd/summary.json" | od -c)"; fi
+
 # the same run twice gives the same state hash (deterministic)
 "$partus" run assets/scenarios/neck-bench.json --duration 2 --out "$tmp/a" >/dev/null
 "$partus" run assets/scenarios/neck-bench.json --duration 2 --out "$tmp/b" >/dev/null
