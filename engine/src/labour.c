@@ -135,6 +135,15 @@ static int arrest_cause(const pt_model *m, const pt_data *d, double rot, double 
     return PT_ARREST_DESCENT;
 }
 
+/* Internal rotation brings the occiput forward, under the symphysis: it has come 45 degrees
+ * nearer OA (90) than it started, or within 15 degrees of OA from farther. A turn towards the
+ * sacrum (LOT to OP) is not one, however large. */
+static int turned_towards_oa(double rot0, double rot)
+{
+    double from = fabs(wrap180(rot0 - 90.0)), now = fabs(wrap180(rot - 90.0));
+    return from - now >= 45.0 || (from > 15.0 && now <= 15.0);
+}
+
 void labour_update(const pt_model *m, pt_data *d)
 {
     if (!m->has_labour) return;
@@ -162,7 +171,7 @@ void labour_update(const pt_model *m, pt_data *d)
     if (hc[1] <= 0) happen(d, PT_EV_ENGAGEMENT);
     if (lead.y <= tr[TR_LEAD0] - 0.01) happen(d, PT_EV_DESCENT);
     if (neck_flexion >= 10 * PT_DEG) happen(d, PT_EV_FLEXION);
-    if (fabs(rot - tr[TR_ROT0]) >= 45 && !has(d, PT_EV_HEAD_BORN)) happen(d, PT_EV_INTERNAL_ROTATION);
+    if (turned_towards_oa(tr[TR_ROT0], rot) && !has(d, PT_EV_HEAD_BORN)) happen(d, PT_EV_INTERNAL_ROTATION);
     if (has(d, PT_EV_FLEXION) && neck_flexion <= -5 * PT_DEG && station >= 2) happen(d, PT_EV_EXTENSION);
     /* born: the whole head, its highest point included, is below the outlet */
     if (head_support(m, d, ptu_v3(0, 1, 0)).y < m->outlet_y && !has(d, PT_EV_HEAD_BORN)) {

@@ -166,6 +166,34 @@ static void cardinal_movements_in_order(void)
     pt_model_free(m);
 }
 
+/* Internal rotation is a turn of the occiput towards the symphysis. LOT turned 70 degrees the
+ * other way, towards the sacrum, is none; ROT turned 70 degrees forward is one, on the way
+ * (at 135, ROA); LOA turned 35 degrees forward reaches OA within 15 degrees and is one. The
+ * event comes within two 10 ms steps of the crossing: a pose shows at the end of its step. */
+static void internal_rotation_is_a_turn_towards_the_symphysis(void)
+{
+    const struct { const char *position; double turn, when; } cases[] = {
+        {"LOT", -70, -1}, {"ROT", -70, 2 + 45.0 / 70.0}, {"LOA", 35, 2 + 30.0 / 35.0}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        pt_model *m = kinematic(cases[c].position, "");
+        if (!m) return;
+        const waypoint w[] = {{0.10, 0, 0, 0}, {0.06, 0, 0, 0}, {0.02, 0, 0, 0}, {-0.02, cases[c].turn, 0, 0}};
+        pt_data *d = play(m, w, 4, 0.5);
+        pt_labour_metrics x;
+        pt_labour_metrics_of(m, d, &x);
+        double start = pt_position_angle_deg(pt_position_nearest(x.rotation_deg - cases[c].turn));
+        CHECK_MSG(fabs(x.rotation_deg - start - cases[c].turn) < 1e-6, "%s: rotation %.3f deg", cases[c].position,
+                  x.rotation_deg);
+        double t = pt_event_time(m, d, PT_EV_INTERNAL_ROTATION);
+        if (cases[c].when < 0) CHECK_MSG(t < 0, "%s turned %+.0f: internal rotation at %g s", cases[c].position,
+                                         cases[c].turn, t);
+        else CHECK_MSG(t >= cases[c].when && t - cases[c].when < 0.021, "%s turned %+.0f: internal rotation at %g s, not %g s",
+                       cases[c].position, cases[c].turn, t, cases[c].when);
+        pt_data_free(d);
+        pt_model_free(m);
+    }
+}
+
 /* A trunk that drops below the outlet while the head is still above it (round the outside of the
  * pelvis, where no wall holds it) is not a delivery. */
 static void expulsion_needs_the_head_born(void)
@@ -236,6 +264,7 @@ static void labour_errors_are_named(void)
 }
 
 CHECK_MAIN("labour", CASE(expulsion_profile), CASE(fetal_positions_set_the_initial_rotation),
-           CASE(cardinal_movements_in_order), CASE(expulsion_needs_the_head_born),
+           CASE(cardinal_movements_in_order), CASE(internal_rotation_is_a_turn_towards_the_symphysis),
+           CASE(expulsion_needs_the_head_born),
            CASE(a_trunk_round_the_outside_is_no_delivery), CASE(arrests_say_why),
            CASE(labour_errors_are_named))
