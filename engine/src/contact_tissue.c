@@ -1,7 +1,6 @@
 /* Projection contact of tissue nodes against a rigid body. */
 #include "contact_tissue.h"
 
-
 typedef struct { pt_vec3 p; } point_obj;
 
 static void point_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out)

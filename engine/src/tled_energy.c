@@ -26,9 +26,11 @@ void ptu_tled_element_F(const pt_tled_model *m, int e, const double *u, double X
     }
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void
-ptu_tled_stretch_bound_block(const pt_tled_model *m, const double *restrict u, int e0, int n,
-                             double *restrict bound, double *restrict J)
+/* Static, called through the plain function below: a clone set that is not called in its own
+ * file gets no resolver from clang. */
+__attribute__((target_clones("avx512f", "avx2", "default"))) static void
+stretch_bound_block(const pt_tled_model *m, const double *restrict u, int e0, int n, double *restrict bound,
+                    double *restrict J)
 {
     const int ne = m->nelem;
     const int *restrict en = m->elem;
@@ -47,6 +49,11 @@ ptu_tled_stretch_bound_block(const pt_tled_model *m, const double *restrict u, i
         bound[k] = (q + sqrt(dev2 * (2.0 / 3.0))) * (1.0 + 1e-12) + 1e-12;
         J[k] = X00 * (X11 * X22 - X12 * X21) - X01 * (X10 * X22 - X12 * X20) + X02 * (X10 * X21 - X11 * X20);
     }
+}
+
+void ptu_tled_stretch_bound_block(const pt_tled_model *m, const double *u, int e0, int n, double *bound, double *J)
+{
+    stretch_bound_block(m, u, e0, n, bound, J);
 }
 
 double ptu_tled_element_J(const pt_tled_model *m, int e, const double *u)
