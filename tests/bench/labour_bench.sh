@@ -9,6 +9,7 @@
 #   labour.default.rtf.t1          on one thread, the first quarter of them
 #   labour.full.rtf                the full-resolution pelvic floor over the same seconds
 #   labour.full.head_born_s
+#   labour.full.wall_to_head_born_s  wall seconds to it, at that run's mean rate
 #   labour.full.rtf.t1             on one thread, the first quarter of them
 set -euo pipefail
 build=${PARTUS_BUILD:-$PWD/build}
@@ -36,6 +37,12 @@ print("labour.default.wall_to_head_born_s", born[0] / rtf if born and rtf > 0 el
 PY
 PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "$dir/full.json" --duration "$seconds" --out "$dir/f" >/dev/null
 key "$dir/f/summary.json" labour.full.rtf
-/usr/bin/python3 -c "import json, sys; b = [x['time_s'] for x in json.load(open(sys.argv[1]))['events'] if x['event'] == 'head born']; print('labour.full.head_born_s', b[0] if b else -1)" "$dir/f/events.json"
+/usr/bin/python3 - "$dir/f/events.json" "$dir/f/summary.json" <<'PY'
+import json, sys
+rtf = json.load(open(sys.argv[2]))["real_time_factor"]
+born = [x["time_s"] for x in json.load(open(sys.argv[1]))["events"] if x["event"] == "head born"]
+print("labour.full.head_born_s", born[0] if born else -1)
+print("labour.full.wall_to_head_born_s", born[0] / rtf if born and rtf > 0 else -1)
+PY
 OMP_NUM_THREADS=1 PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "$dir/full.json" --duration "$short" --out "$dir/f1" >/dev/null
 key "$dir/f1/summary.json" labour.full.rtf.t1
