@@ -89,29 +89,31 @@ static pt_tissue_body body_at(const pt_model *m, const pt_data *d, const pt_tiss
 /* Below this many elements to check, the inversion test stays on the calling thread. */
 #define TISSUE_PARALLEL_MIN_CHECKS 512
 
-/* Whether an element around the moved nodes has inverted (J <= min_jacobian) at displacements
- * u. Each element is tested once, though it may have several moved corners; the list of them
- * (in around) is built in order and tested on all threads. */
-static int around_inverted(const pt_tled_model *tl, const double *u, const int *moved, int nmoved,
+/* Whether an element around the moved nodes (flagged in moved) has inverted (J <= min_jacobian)
+ * at displacements u. Each element is tested once, though it may have several moved corners;
+ * the list of them (in around) is built in order and tested on all threads. */
+static int around_inverted(const pt_tled_model *tl, const double *u, const unsigned char *moved,
                            unsigned char *checked, int *around)
 {
     memset(checked, 0, (size_t)tl->nelem);
     int n = 0;
-    for (int k = 0; k < nmoved; k++)
-        for (int s = tl->slot_ptr[moved[k]]; s < tl->slot_ptr[moved[k] + 1]; s++) {
+    for (int i = 0; i < tl->nnode; i++) {
+        if (!moved[i]) continue;
+        for (int s = tl->slot_ptr[i]; s < tl->slot_ptr[i + 1]; s++) {
             int e = (tl->slot[s] / 3) % tl->nelem;
             if (!checked[e]) checked[e] = 1, around[n++] = e;
         }
+    }
     int bad = 0;
 #pragma omp parallel for reduction(| : bad) schedule(static) if (n >= TISSUE_PARALLEL_MIN_CHECKS)
     for (int k = 0; k < n; k++) bad |= !(ptu_tled_element_J(tl, around[k], u) > tl->min_jacobian);
     return bad;
 }
 
-/* Work space of the projection, from the arena: the nodes it moved, the elements checked around
- * them and their list, and the nodes' pushes on the body. */
+/* Work space of the projection, from the arena: the elements checked around the nodes it moved
+ * and their list, and the nodes' flags and pushes on the body. */
 typedef struct {
-    int *moved, *around;
+    int *around;
     unsigned char *checked;
     pt_tissue_project_work nodes;
 } projection_work;
@@ -119,7 +121,6 @@ typedef struct {
 static projection_work take_projection_work(pt_data *d, const pt_tled_model *tl)
 {
     projection_work w;
-    w.moved = arena_take(d, sizeof(int) * (size_t)tl->nnode);
     w.checked = arena_take(d, (size_t)tl->nelem);
     w.around = arena_take(d, sizeof(int) * (size_t)tl->nelem);
     w.nodes.projected = arena_take(d, (size_t)tl->nnode);
@@ -150,15 +151,13 @@ static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_t
         ptu_v3_store(c + 3, ptu_v3_madd(ptu_v3_load(c + 3), w.torque, weight));
         double mass = 0;
         pt_vec3 moment = {0, 0, 0};
-        int nmoved = 0;
         for (int i = 0; i < tl->nnode; i++) {
             if (!projected[i]) continue;
-            work->moved[nmoved++] = i;
             mass += tl->mass[i];
             moment = ptu_v3_madd(moment, ptu_v3_add(ptu_v3_load(tl->x0 + 3 * i), ptu_v3_load(u + 3 * i)), tl->mass[i]);
         }
         /* once every moved node is in place */
-        if (!bad) bad = around_inverted(tl, u, work->moved, nmoved, work->checked, work->around);
+        if (!bad) bad = around_inverted(tl, u, projected, work->checked, work->around);
         if (last && mass > 0) {
             c[6] = mass;
             ptu_v3_store(c + 7, ptu_v3_scale(moment, 1.0 / mass));
