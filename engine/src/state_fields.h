@@ -44,11 +44,8 @@
     X(double, labour_out, 4)                        \
     X(double, contact_force, contact_force_len(m))         \
     X(double, tissue_f_ext, 3 * tissue_node_len(m))        \
-    X(double, tissue_f_int, 3 * tissue_node_len(m))        \
     X(double, tissue_p_node, tissue_node_len(m))          \
-    X(double, tissue_fe, 12 * tissue_elem_len(m))          \
-    X(double, tissue_good_u, 3 * tissue_node_len(m))       \
-    X(double, tissue_good_u_prev, 3 * tissue_node_len(m))
+    X(double, tissue_fe, 12 * tissue_elem_len(m))
 
 /* Bytes of the state (scalars and arrays) of models like m. */
 size_t pt_state_bytes(const pt_model *m);

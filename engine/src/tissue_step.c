@@ -192,9 +192,8 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
         double *clock = d->tissue_clock + (size_t)i * PT_TISSUE_CLOCK_STRIDE;
         pt_tled_state st = {d->tissue_u + n3, d->tissue_u_prev + n3, d->tissue_f_ext + n3, clock[0], clock[1], 1.0,
                             (long)clock[2], (int)clock[3]};
-        pt_tled_scratch w = {.fe = d->tissue_fe + 12 * (size_t)t->elem_adr, .f_int = d->tissue_f_int + n3,
-                             .p_node = d->tissue_p_node + t->node_adr, .good_u = d->tissue_good_u + n3,
-                             .good_u_prev = d->tissue_good_u_prev + n3};
+        /* No rollback copy: pt_step restores its backup of the whole state when this fails. */
+        pt_tled_scratch w = {.fe = d->tissue_fe + 12 * (size_t)t->elem_adr, .p_node = d->tissue_p_node + t->node_adr};
         double ratio = m->dt / tl.dt_stable;
         int nsub = ratio > 1 ? (int)ceil(ratio * (1.0 - 1e-12)) : 1;
         double hs = m->dt / nsub;

@@ -34,11 +34,10 @@ int pt_tled_scratch_init(const pt_tled_model *m, pt_tled_scratch *w, const pt_tl
     memset(w, 0, sizeof *w);
     size_t n3 = (size_t)m->nnode * 3;
     w->fe = malloc((size_t)m->nelem * 12 * sizeof *w->fe);
-    w->f_int = calloc(n3, sizeof *w->f_int);
     w->p_node = calloc((size_t)m->nnode, sizeof *w->p_node);
     w->good_u = malloc(n3 * sizeof *w->good_u);
     w->good_u_prev = malloc(n3 * sizeof *w->good_u_prev);
-    if (!w->fe || !w->f_int || !w->p_node || !w->good_u || !w->good_u_prev) {
+    if (!w->fe || !w->p_node || !w->good_u || !w->good_u_prev) {
         pt_tled_scratch_free(w);
         return -1;
     }
@@ -53,7 +52,6 @@ int pt_tled_scratch_init(const pt_tled_model *m, pt_tled_scratch *w, const pt_tl
 void pt_tled_scratch_free(pt_tled_scratch *w)
 {
     free(w->fe);
-    free(w->f_int);
     free(w->p_node);
     free(w->good_u);
     free(w->good_u_prev);
@@ -87,6 +85,7 @@ int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w
     const double max_u = m->max_displacement;
     const double h0 = s->h, t0 = s->time;
     const long steps0 = s->steps;
+    const int keep = w->good_u != NULL;
     int bad = 0, blown = 0, fail_k = -1;
     /* One team for all substeps. The counters only ever grow and are read after the barrier
      * that completes their substep, and a failure ends every thread's loop at the same k.
@@ -104,20 +103,20 @@ int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w
         int mine = 0;
 #pragma omp for schedule(static) nowait
         for (int n = 0; n < m->nnode; n++) {
+            double *u = s->u + 3 * n, *up = s->u_prev + 3 * n;
+            if (first) {
+                if (keep) {
+                    memcpy(w->good_u + 3 * n, u, 3 * sizeof *u);
+                    memcpy(w->good_u_prev + 3 * n, up, 3 * sizeof *up);
+                }
+                for (int i = 0; i < 3; i++) up[i] = u[i] - (u[i] - up[i]) * rescale;
+            }
             double f[3];
             ptu_tled_gather(m, w->fe, n, f);
-            double *u = s->u + 3 * n, *up = s->u_prev + 3 * n, *gu = w->good_u + 3 * n, *gp = w->good_u_prev + 3 * n,
-                   *fi = w->f_int + 3 * n;
             const double *r = m->load + 3 * n, *fx = s->f_ext + 3 * n, *dv = m->dvalue + 3 * n;
             double am = A * m->inv_mass[n];
             unsigned mask = m->dmask[n];
             for (int i = 0; i < 3; i++) {
-                if (first) {
-                    gu[i] = u[i];
-                    gp[i] = up[i];
-                    up[i] = u[i] - (u[i] - up[i]) * rescale;
-                }
-                fi[i] = f[i];
                 double un = am * (ls * r[i] + fx[i] - f[i]) + B * u[i] + C * up[i];
                 if (mask & (1u << i)) un = ls * dv[i];
                 mine += !(fabs(un) <= max_u);
@@ -136,16 +135,20 @@ int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w
             break;
         }
     }
-    /* The good copy holds this advance's start once its first substep passed; after a bad first
-     * evaluation it still holds the previous advance's start. */
-    if (!(fail_k == 0 && bad)) {
-        w->good_h = h0;
-        w->good_time = t0;
-        w->good_steps = steps0;
-    }
-    if (fail_k >= 0) {
-        restore(m, s, w);
-        return 1;
+    if (!keep) {
+        if (fail_k >= 0) return 1;
+    } else {
+        /* The good copy holds this advance's start once its first substep passed; after a bad
+         * first evaluation it still holds the previous advance's start. */
+        if (!(fail_k == 0 && bad)) {
+            w->good_h = h0;
+            w->good_time = t0;
+            w->good_steps = steps0;
+        }
+        if (fail_k >= 0) {
+            restore(m, s, w);
+            return 1;
+        }
     }
     s->h = h;
     for (int k = 0; k < nsub; k++) s->time += h;

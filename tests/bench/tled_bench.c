@@ -158,9 +158,9 @@ int main(int argc, char **argv)
     const double flops = 258;
     /* Bytes that must cross the memory hierarchy per element update: connectivity 16, gradients
      * 72, volume 8, element forces written and read back 192, gather slots 16, plus the nodal
-     * arrays (u, u_prev, f_int and the rollback copy read and written, loads, masks, masses:
-     * ~ 230 B) times nodes per element (~ 0.2); the gathered displacements (96 B) mostly hit cache. */
-    const double bytes = 16 + 72 + 8 + 192 + 16 + 0.2 * 230;
+     * arrays (u and u_prev read and written, the rollback copy written, loads, masks, masses:
+     * ~ 205 B) times nodes per element (~ 0.2); the gathered displacements (96 B) mostly hit cache. */
+    const double bytes = 16 + 72 + 8 + 192 + 16 + 0.2 * 205;
     printf("tled.flops_per_elem %.0f\n", flops);
     printf("tled.bytes_per_elem %.0f\n", bytes);
     /* From the single-thread CPU-time rate of the 20k cube, which other load cannot dilute. */

@@ -451,7 +451,8 @@ static int all_finite(const double *v, int n)
 }
 
 /* A non-finite load makes a non-finite value: the advance is rolled back to its start, and the
- * next one (from that good state, with the load gone) passes. */
+ * next one (from that good state, with the load gone) passes. Without a good copy nothing is
+ * rolled back. */
 static void a_non_finite_value_rolls_back(void)
 {
     pt_tetmesh mesh;
@@ -474,6 +475,17 @@ static void a_non_finite_value_rolls_back(void)
     s.f_ext[3 * (m.nnode - 1)] = 0;
     CHECK_EQ_INT(pt_tled_advance(&m, &s, &w, 5 * m.dt_stable), 0);
     CHECK(all_finite(s.u, n3));
+    /* Without the good copy (a caller that keeps its own, as pt_step does) the failed advance
+     * is reported and left as it is, for that caller to restore. */
+    pt_tled_scratch bare = w;
+    bare.good_u = bare.good_u_prev = NULL;
+    memcpy(before, s.u, sizeof(double) * n3);
+    steps = s.steps;
+    s.f_ext[3 * (m.nnode - 1)] = NAN;
+    CHECK_EQ_INT(pt_tled_advance(&m, &s, &bare, 5 * m.dt_stable), 1);
+    CHECK_EQ_INT(s.warnings, 1);
+    CHECK(s.steps == steps);
+    CHECK(!all_finite(s.u, n3));
     free(before);
     pt_tled_scratch_free(&w);
     pt_tled_state_free(&s);

@@ -11,7 +11,8 @@
  * Also: the rest is quiet (kinetic energy below 1e-6 J), mass scaling leaves the rest depth
  * unchanged, results are bit-identical on 1 and 2 threads, a snapshot resumes bit-identically,
  * a softer tissue set at run time lets the sphere sink deeper, a step that would invert an
- * element is rolled back without NaN, and a block left with elements inverted recovers. */
+ * element is rolled back without NaN, a failed tissue advance is undone by the step's backup, and
+ * a block left with elements inverted recovers. */
 #include <math.h>
 #include <omp.h>
 #include <stdlib.h>
@@ -200,6 +201,37 @@ static void an_inverting_step_is_rolled_back(void)
     pt_model_free(m);
 }
 
+/* A non-finite tissue force fails the tissue's advance inside pt_step. The TLED keeps no copy
+ * of its own there: pt_step's backup of the whole state puts the tissue back where the step
+ * found it, at rest, and counts the step. With the force gone the next step passes. */
+static void a_failed_tissue_advance_is_restored_by_the_step(void)
+{
+    pt_model *m = scene_compile(scenario(8, 1e-3));
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    settle(m, d, 0.2);
+    const int n3 = 3 * m->tissues->nnode;
+    double *before = malloc(sizeof(double) * (size_t)n3);
+    memcpy(before, d->tissue_u, sizeof(double) * (size_t)n3);
+    const double ball_y = d->body_pos[1];
+    const long warnings = (long)d->warnings;
+    d->tissue_f_ext[3 * (m->tissues->nnode - 1)] = NAN;
+    pt_step(m, d);
+    CHECK_EQ_INT((long)d->warnings, warnings + 1);
+    CHECK(memcmp(before, d->tissue_u, sizeof(double) * (size_t)n3) == 0);
+    CHECK(memcmp(d->tissue_u, d->tissue_u_prev, sizeof(double) * (size_t)n3) == 0);
+    CHECK(d->body_pos[1] == ball_y);
+    d->tissue_f_ext[3 * (m->tissues->nnode - 1)] = 0;
+    pt_step(m, d);
+    CHECK_EQ_INT((long)d->warnings, warnings + 1);
+    int finite = 1;
+    for (int i = 0; i < n3; i++) finite &= isfinite(d->tissue_u[i]);
+    CHECK(finite);
+    free(before);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
 /* A step can end with an element inverted: the explicit update of its last substep is not
  * checked (checking every element after every step costs 14% of the step). Here one free node
  * away from the sphere is thrown 1.3 layers up through the elements above it, as that update
@@ -244,4 +276,5 @@ static void a_block_left_inverted_recovers(void)
 
 CHECK_MAIN("tissue_scene", CASE(rests_on_the_tissue_like_the_second_method), CASE(mass_scaling_keeps_the_rest),
            CASE(threads_snapshot_and_runtime_material), CASE(an_inverting_step_is_rolled_back),
+           CASE(a_failed_tissue_advance_is_restored_by_the_step),
            CASE(a_block_left_inverted_recovers))

@@ -45,10 +45,8 @@ typedef struct pt_data {
     double *labour_out;     /* 4: leading y (m), station (cm), rotation (deg), expulsion force (N) */
     double *contact_force;  /* contact forces of the last step (pt_contact_get) */
     double *tissue_f_ext;   /* tissue nodes x 3, N: external nodal forces (zero) */
-    double *tissue_f_int;   /* tissue nodes x 3, N: internal forces of the last substep */
     double *tissue_p_node;  /* tissue nodes, Pa: nodal pressures of average nodal pressure elements */
     double *tissue_fe;      /* tissue elements x 12: element nodal forces (work space) */
-    double *tissue_good_u, *tissue_good_u_prev; /* tissue nodes x 3: TLED's rollback copy */
 
     /* ---- storage ---- */
     void *storage;          /* the one allocation behind every array above (owned) */

@@ -154,9 +154,9 @@ typedef struct {
     /* 4 x nelem x 3, element nodal forces: corner a of element e, component i at 3 (a nelem + e) + i
      * (a slot's three components share a cache line for the gather) */
     double *fe;
-    double *f_int;  /* nnode x 3, internal nodal forces of the last evaluation, N */
     double *p_node; /* nnode, nodal pressures of the average nodal pressure element, Pa */
-    /* The last state known good, restored on rollback. */
+    /* The last state known good, restored on rollback; NULL when the caller keeps its own copy
+     * of the state (pt_step's backup) and restores it. */
     double *good_u, *good_u_prev; /* nnode x 3 */
     double good_h, good_time;
     long good_steps;
@@ -180,7 +180,8 @@ void pt_tled_scratch_free(pt_tled_scratch *w);
  * it gets a bounded force that pushes it back out (pt_tled_strain_energy continues through
  * J = 0). Returns 0, or 1 when a value became non-finite: then the state returns to the last
  * good one (the start of this advance, or of the previous one when the starting state itself is
- * bad) and warnings counts it. -1 for dt <= 0. No allocation, no I/O. */
+ * bad) and warnings counts it; without a good copy (good_u NULL) the state is left part-way
+ * through the advance, for the caller to restore. -1 for dt <= 0. No allocation, no I/O. */
 int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w, double dt);
 
 /* Internal nodal forces f_int (nnode x 3, N) for displacements u (nnode x 3), using fe (12 nelem
