@@ -71,6 +71,16 @@ static double largest_eigenvalue(const double A[9])
     return q + 2.0 * p * cos(phi);
 }
 
+/* The largest eigenvalue of C = F^T F of element e at displacements u. */
+static double largest_stretch_squared(const pt_tled_model *tl, int e, const double *u)
+{
+    double X[9], g[4][3], C[9];
+    ptu_tled_element_F(tl, e, u, X, g);
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) C[3 * a + b] = X[a] * X[b] + X[3 + a] * X[3 + b] + X[6 + a] * X[6 + b];
+    return largest_eigenvalue(C);
+}
+
 /* Elements whose stretch bounds and volume ratios are computed together: the threads' shares. */
 #define STRAIN_BLOCK 256
 
@@ -86,7 +96,9 @@ int pt_tissue_strain_get(const pt_model *m, const pt_data *d, int i, pt_tissue_s
     /* Each thread keeps its largest (the first element of it, in its share), and the largest of
      * those wins, the lowest element on a tie: the serial loop's answer for any thread count. The
      * shares interleave: the eigenvalues skipped depend on where the stretched elements lie. An
-     * element whose bound cannot beat the best is skipped, which leaves the answer as it is. */
+     * element whose bound cannot beat the best is skipped, which leaves the answer as it is; the
+     * block's largest bound is tried first, so that few of its neighbours, whose stretches are
+     * close to its own, still can. */
 #pragma omp parallel if (tl->nelem >= tl->parallel_min_elems)
     {
         double mine = 0;
@@ -96,16 +108,20 @@ int pt_tissue_strain_get(const pt_model *m, const pt_data *d, int i, pt_tissue_s
             int e0 = blk * STRAIN_BLOCK, n = tl->nelem - e0 < STRAIN_BLOCK ? tl->nelem - e0 : STRAIN_BLOCK;
             double bound[STRAIN_BLOCK], J[STRAIN_BLOCK];
             ptu_tled_stretch_bound_block(tl, u, e0, n, bound, J);
+            int top = 0;
             for (int k = 0; k < n; k++) {
                 mine_inverted += !(J[k] > tl->min_jacobian);
-                if (!(bound[k] > mine)) continue;
-                double X[9], g[4][3], C[9];
-                ptu_tled_element_F(tl, e0 + k, u, X, g);
-                for (int a = 0; a < 3; a++)
-                    for (int b = 0; b < 3; b++)
-                        C[3 * a + b] = X[a] * X[b] + X[3 + a] * X[3 + b] + X[6 + a] * X[6 + b];
-                double l = largest_eigenvalue(C);
-                if (l > mine) mine = l, mine_e = e0 + k;
+                if (bound[k] > bound[top]) top = k;
+            }
+            if (bound[top] > mine) {
+                double l = largest_stretch_squared(tl, e0 + top, u);
+                if (l > mine) mine = l, mine_e = e0 + top;
+            }
+            for (int k = 0; k < n; k++) {
+                int e = e0 + k;
+                if (k == top || !(bound[k] > mine || (bound[k] == mine && e < mine_e))) continue;
+                double l = largest_stretch_squared(tl, e, u);
+                if (l > mine || (l == mine && e < mine_e)) mine = l, mine_e = e;
             }
         }
 #pragma omp critical

@@ -1,7 +1,9 @@
 /* The scenario's "tissues" section: every mistake is named by its JSON path, a tissue that
  * cannot be built is named at compile time, and its runtime parameters are range-checked. */
+#include "eigen_reference.h"
 #include "scene.h"
 #include "tissue_model.h"
+#include "tled_internal.h"
 
 #include <math.h>
 #include <omp.h>
@@ -152,8 +154,31 @@ static void mass_scaling_choice(void)
     CHECK_MSG(scale[1] > 1 && scale[1] < scale[0], "selective %g, uniform %g", scale[1], scale[0]);
 }
 
+/* Element e's largest stretch by power iteration, and its volume ratio into J. */
+static double element_stretch(const pt_tled_model *tl, const double *u, int e, double *J)
+{
+    double X[9], g[4][3], C[9];
+    ptu_tled_element_F(tl, e, u, X, g);
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) C[3 * a + b] = X[a] * X[b] + X[3 + a] * X[3 + b] + X[6 + a] * X[6 + b];
+    *J = ptu_det3(X);
+    return sqrt(power_largest(C));
+}
+
+/* The largest stretch and the inverted elements over every element. */
+static void strain_by_power_iteration(const pt_tled_model *tl, const double *u, double *largest, int *inverted)
+{
+    *largest = 0, *inverted = 0;
+    for (int e = 0; e < tl->nelem; e++) {
+        double J;
+        *largest = fmax(*largest, element_stretch(tl, u, e, &J));
+        *inverted += !(J > tl->min_jacobian);
+    }
+}
+
 /* On a mesh large enough to share among threads (8960 elements), the strain summary is the same
- * on two threads as on one, to the bit and the element. u_x = a x^3 / (3 x_max) stretches by
+ * on two threads as on one, to the bit and the element, and agrees with every element's stretch
+ * found by power iteration (which skips none). u_x = a x^3 / (3 x_max) stretches by
  * 1 + a x^2 / x_max, most at both ends of the block, which the two threads hold. The largest
  * element stretch lies between that at the end elements' inner sides and at the block's ends.
  * With one node pushed through the layer above it, elements invert, counted alike. */
@@ -187,6 +212,14 @@ static void strain_summary_is_the_same_on_any_thread_count(void)
         CHECK_EQ_INT(two.inverted, one.inverted);
         CHECK_EQ_INT(two.max_stretch_elem, one.max_stretch_elem);
         CHECK_MSG(two.max_stretch == one.max_stretch, "%.17g against %.17g", two.max_stretch, one.max_stretch);
+        const pt_tled_model *tl = &m->tissues->tissue[0].tled;
+        double ref;
+        int ref_inverted;
+        strain_by_power_iteration(tl, u, &ref, &ref_inverted);
+        CHECK_EQ_INT(one.inverted, ref_inverted);
+        CHECK_MSG(fabs(one.max_stretch - ref) < 1e-9, "%.17g against %.17g", one.max_stretch, ref);
+        double J;
+        CHECK(one.max_stretch_elem >= 0 && fabs(element_stretch(tl, u, one.max_stretch_elem, &J) - ref) < 1e-9);
         if (!pushed) {
             CHECK_EQ_INT(one.inverted, 0);
             CHECK_MSG(one.max_stretch > 1 + a * (xmax - h) * (xmax - h) / xmax && one.max_stretch < 1 + a * xmax + 1e-3,
