@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The default labour scene headless (partus run), at the coarse pelvic floor it ships with and at
-# the thesis's full resolution (19,008 tetrahedra, the same 1 ms substep with selective mass scaling):
+# the thesis's full resolution (19,008 tetrahedra, the same 2 ms step with selective mass scaling):
 #   labour.default.rtf             simulated seconds per wall second over the first
 #                                  LABOUR_BENCH_SECONDS (160: the head is born at 125 s)
 #   labour.default.head_born_s     when the head is born (-1 if not within them)
@@ -11,6 +11,9 @@
 #   labour.full.head_born_s
 #   labour.full.wall_to_head_born_s  wall seconds to it, at that run's mean rate
 #   labour.full.rtf.t1             on one thread, the first quarter of them
+#   labour.full.step_speedup       the full scene's rate over its rate at a 1 ms step (the levator
+#                                  at 1 ms too), over the same seconds, run after it
+#   labour.full.head_born_s.1ms    when the head is born at that step
 set -euo pipefail
 build=${PARTUS_BUILD:-$PWD/build}
 root=${PARTUS_ROOT:-$PWD}
@@ -46,3 +49,12 @@ print("labour.full.wall_to_head_born_s", born[0] / rtf if born and rtf > 0 else 
 PY
 OMP_NUM_THREADS=1 PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "$dir/full.json" --duration "$short" --out "$dir/f1" >/dev/null
 key "$dir/f1/summary.json" labour.full.rtf.t1
+sed 's/"time_step_s": 0.002/"time_step_s": 0.001/; s/"target_dt_s": 0.002/"target_dt_s": 0.001/' "$dir/full.json" >"$dir/full1ms.json"
+PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "$dir/full1ms.json" --duration "$seconds" --out "$dir/g" >/dev/null
+/usr/bin/python3 - "$dir/f/summary.json" "$dir/g/summary.json" "$dir/g/events.json" <<'PY'
+import json, sys
+fast, slow = (json.load(open(p))["real_time_factor"] for p in sys.argv[1:3])
+born = [x["time_s"] for x in json.load(open(sys.argv[3]))["events"] if x["event"] == "head born"]
+print("labour.full.step_speedup", fast / slow if slow > 0 else -1)
+print("labour.full.head_born_s.1ms", born[0] if born else -1)
+PY

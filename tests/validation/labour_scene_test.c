@@ -1,25 +1,40 @@
-/* The default labour scene (assets/scenarios/labour-lot.json) over its first 40 s, LOT against
- * its mirror image ROT, the half-trunk scene until its trunk is delivered, and the static
- * against the mobile sacrum. The default scene over its first 40 s: the head descends into the
- * pelvis, engages and presses on the pelvic floor, which carries part of the expulsion force
- * and stretches; nothing is rolled back. And the mass scaling it uses to step the levator ani at
- * 1 ms (selective: each element only as heavy as its own stability at 1 ms needs, with a safety
- * factor of 0.7) is checked against a reference run at a tenth of that step, where most elements
- * keep their physical mass (4 times the levator's mass in all, against the scene's 590), with the
- * acceptance rule of the scene's real-time budget: the same events in the same order, event
- * times within 10%, final rotation within 10 degrees, and here also the final station within
- * 3 mm. The thesis gives no step; an unscaled run (a 14 us substep) would take ten minutes of
- * the suite. */
+/* The default labour scene (assets/scenarios/labour-lot.json) over its first 40 s and through
+ * the birth of the head, LOT against its mirror image ROT, the half-trunk scene until its trunk
+ * is delivered, and the static against the mobile sacrum. The default scene over its first 40 s:
+ * the head descends into the pelvis, engages and presses on the pelvic floor, which carries part
+ * of the expulsion force and stretches; nothing is rolled back. The scene steps at 2 ms, and the
+ * levator ani with it, by mass scaling (selective: each element only as heavy as its own
+ * stability at 2 ms needs, with a safety factor of 0.7). Both are checked with the acceptance
+ * rule of the scene's real-time budget (the same events in the same order, event times within
+ * 10%, final rotation within 10 degrees): over 40 s against a reference run at a 1 ms step with
+ * the levator at a tenth of that, where most elements keep their physical mass, with the final
+ * station also within 3 mm; and through the birth of the head, at 130 s, against the scene at a
+ * 1 ms step, the levator at 1 ms. The thesis gives no step; an unscaled run (a 14 us substep)
+ * would take ten minutes of the suite. */
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
 
 #include "scene.h"
 
-#define SCENE_TISSUE_STEP "\"target_dt_s\": 0.001, \"mass_scaling\": \"selective\", \"safety\": 0.7"
+#define SCENE_STEP "\"time_step_s\": 0.002"
+#define SCENE_TISSUE_STEP "\"target_dt_s\": 0.002, \"mass_scaling\": \"selective\", \"safety\": 0.7"
 
-/* The default scene with its tissue stepped as step says (the text that replaces SCENE_TISSUE_STEP). */
-static char *scenario_text(const char *step)
+/* The text of the default scene with from (which it must hold once) replaced by to. */
+static char *replaced(const char *text, const char *from, const char *to)
+{
+    const char *at = strstr(text, from);
+    CHECK_MSG(at != NULL, "the scene has no %s", from);
+    if (!at) return NULL;
+    size_t n = strlen(text) - strlen(from) + strlen(to) + 1;
+    char *out = malloc(n);
+    if (out) snprintf(out, n, "%.*s%s%s", (int)(at - text), text, to, at + strlen(from));
+    return out;
+}
+
+/* The default scene stepped at step (SCENE_STEP's replacement), its levator as tissue says
+ * (SCENE_TISSUE_STEP's). */
+static char *scenario_text(const char *step, const char *tissue)
 {
     FILE *f = fopen("assets/scenarios/labour-lot.json", "rb");
     CHECK(f != NULL);
@@ -28,12 +43,9 @@ static char *scenario_text(const char *step)
     size_t n = fread(buf, 1, sizeof buf - 1, f);
     fclose(f);
     buf[n] = 0;
-    char *at = strstr(buf, SCENE_TISSUE_STEP);
-    CHECK(at != NULL);
-    if (!at) return NULL;
-    static char out[1 << 16];
-    snprintf(out, sizeof out, "%.*s%s%s", (int)(at - buf), buf, step, at + strlen(SCENE_TISSUE_STEP));
-    return out;
+    char *a = replaced(buf, SCENE_STEP, step), *b = a ? replaced(a, SCENE_TISSUE_STEP, tissue) : NULL;
+    free(a);
+    return b;
 }
 
 typedef struct {
@@ -42,12 +54,13 @@ typedef struct {
     double scale;
 } outcome;
 
-static outcome run(const char *step, double seconds)
+static outcome run(const char *step, const char *tissue, double seconds)
 {
     outcome o;
     memset(&o, 0, sizeof o);
-    char *json = scenario_text(step);
+    char *json = scenario_text(step, tissue);
     pt_model *m = json ? scene_compile(json) : NULL;
+    free(json);
     if (!m) return o;
     pt_data *d = pt_data_create(m);
     long n = (long)(seconds / m->dt + 0.5);
@@ -83,10 +96,27 @@ static void print(const char *label, const outcome *o)
     printf("\n");
 }
 
+/* The acceptance rule: the same events in the same order, their times within 10%, the final
+ * rotation within 10 degrees. */
+static void same_outcome(const outcome *a, const outcome *ref)
+{
+    for (int e = 0; e < PT_NEVENT; e++) {
+        CHECK_MSG((a->event[e] >= 0) == (ref->event[e] >= 0), "event %s: %g vs %g", pt_event_name(e), a->event[e],
+                  ref->event[e]);
+        if (a->event[e] >= 0 && ref->event[e] >= 0) CHECK_NEAR(a->event[e], ref->event[e], 0.1 * ref->event[e]);
+        for (int f = 0; f < PT_NEVENT; f++)
+            if (a->event[e] >= 0 && a->event[f] >= 0 && ref->event[e] >= 0 && ref->event[f] >= 0)
+                CHECK_MSG((a->event[e] < a->event[f]) == (ref->event[e] < ref->event[f]), "%s and %s swap order",
+                          pt_event_name(e), pt_event_name(f));
+    }
+    CHECK_NEAR(a->rotation, ref->rotation, 10.0);
+}
+
 static void head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outcome(void)
 {
     const double T = 40;
-    outcome a = run(SCENE_TISSUE_STEP, T), ref = run("\"target_dt_s\": 0.0001, \"mass_scaling\": \"selective\"", T);
+    outcome a = run(SCENE_STEP, SCENE_TISSUE_STEP, T),
+            ref = run("\"time_step_s\": 0.001", "\"target_dt_s\": 0.0001, \"mass_scaling\": \"selective\"", T);
     print("scene", &a);
     print("reference", &ref);
     CHECK(ref.scale < a.scale / 50);
@@ -97,15 +127,25 @@ static void head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outco
     CHECK(a.floor_force_max > 5.0);
     CHECK(a.stretch > 1.2);
     CHECK_EQ_INT(a.warnings, 0);
-    /* mass scaling changes none of it */
-    for (int e = 0; e < PT_NEVENT; e++) {
-        CHECK_MSG((a.event[e] >= 0) == (ref.event[e] >= 0), "event %s: %g vs %g", pt_event_name(e), a.event[e],
-                  ref.event[e]);
-        if (a.event[e] >= 0 && ref.event[e] >= 0) CHECK_NEAR(a.event[e], ref.event[e], 0.1 * ref.event[e]);
-    }
-    CHECK_NEAR(a.rotation, ref.rotation, 10.0);
+    /* the step and the mass scaling change none of it */
+    same_outcome(&a, &ref);
     CHECK_NEAR(a.station, ref.station, 0.3);
     CHECK_EQ_INT(ref.warnings, 0);
+}
+
+/* Through the birth of the head (at about 125 s): the scene's 2 ms step against 1 ms, the levator
+ * stepped with it. */
+static void the_step_keeps_the_outcome_through_the_birth(void)
+{
+    const double T = 130;
+    outcome a = run(SCENE_STEP, SCENE_TISSUE_STEP, T),
+            ref = run("\"time_step_s\": 0.001", "\"target_dt_s\": 0.001, \"mass_scaling\": \"selective\", \"safety\": 0.7", T);
+    print("scene", &a);
+    print("1 ms step", &ref);
+    CHECK(a.event[PT_EV_HEAD_BORN] > 0);
+    CHECK_EQ_INT(a.warnings, 0);
+    CHECK_EQ_INT(ref.warnings, 0);
+    same_outcome(&a, &ref);
 }
 
 /* The half-trunk scene (thesis 4.3.4) as shipped, until its trunk is delivered: the head
@@ -122,8 +162,8 @@ static void head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outco
  * ROT scene had while the sheet's coccygeal end was held to the coccyx: a stretch of 14, an
  * inverted element and every step rolled back from 128 s. With the levator's safety factor at
  * 0.9 instead of the scenes' 0.7, an element the trunk squashed at 127 s stiffened beyond its
- * 1 ms step and every later step was refused: the warnings bound catches that too. The head
- * does not rotate: the thesis's internal rotation is still not reproduced. */
+ * step (1 ms then) and every later step was refused: the warnings bound catches that too. The
+ * head does not rotate: the thesis's internal rotation is still not reproduced. */
 static void half_trunk_is_delivered(void)
 {
     FILE *f = fopen("assets/scenarios/labour-half-trunk.json", "rb");
@@ -279,5 +319,6 @@ static void lot_and_rot_run_as_mirror_images(void)
 }
 
 CHECK_MAIN("labour_scene", CASE(head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outcome),
+           CASE(the_step_keeps_the_outcome_through_the_birth),
            CASE(lot_and_rot_run_as_mirror_images), CASE(half_trunk_is_delivered),
            CASE(static_sacrum_arrests_where_the_mobile_one_is_born))
