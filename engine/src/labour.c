@@ -179,7 +179,10 @@ void labour_update(const pt_model *m, pt_data *d)
         tr[TR_ROT_BORN] = rot;
         tr[TR_TRUNK_Y_BORN] = tc[1];
     }
-    if (has(d, PT_EV_HEAD_BORN)) {
+    /* Restitution undoes the twist that internal rotation put into the neck, and external
+     * rotation carries it on with the shoulders: a head born without internal rotation has
+     * neither, however it turns once out. */
+    if (has(d, PT_EV_HEAD_BORN) && has(d, PT_EV_INTERNAL_ROTATION)) {
         double turned = fabs(rot - tr[TR_ROT_BORN]);
         if (turned >= 15) happen(d, PT_EV_RESTITUTION);
         if (turned >= 45) happen(d, PT_EV_EXTERNAL_ROTATION);

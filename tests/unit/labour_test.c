@@ -194,6 +194,29 @@ static void internal_rotation_is_a_turn_towards_the_symphysis(void)
     }
 }
 
+/* A head born occiput transverse, with no internal rotation, that turns 60 degrees once out has
+ * no twist to undo: neither restitution nor external rotation. The same turn after an internal
+ * rotation is both. */
+static void restitution_follows_an_internal_rotation(void)
+{
+    for (int rotated = 0; rotated < 2; rotated++) {
+        pt_model *m = kinematic("LOT", "");
+        if (!m) return;
+        double at_birth = rotated ? 90 : 0;
+        const waypoint w[] = {{0.10, 0, 0, 0},         {0.02, 0, 20, 0},           {-0.05, at_birth, 20, 0},
+                              {-0.15, at_birth, 0, 0}, {-0.16, at_birth + 60, 0, 0}};
+        pt_data *d = play(m, w, 5, 0.5);
+        CHECK(pt_event_time(m, d, PT_EV_HEAD_BORN) > 0);
+        CHECK_EQ_INT(pt_event_time(m, d, PT_EV_INTERNAL_ROTATION) >= 0, rotated);
+        CHECK_MSG((pt_event_time(m, d, PT_EV_RESTITUTION) >= 0) == rotated, "%s: restitution at %g s",
+                  rotated ? "rotated" : "transverse", pt_event_time(m, d, PT_EV_RESTITUTION));
+        CHECK_MSG((pt_event_time(m, d, PT_EV_EXTERNAL_ROTATION) >= 0) == rotated, "%s: external rotation at %g s",
+                  rotated ? "rotated" : "transverse", pt_event_time(m, d, PT_EV_EXTERNAL_ROTATION));
+        pt_data_free(d);
+        pt_model_free(m);
+    }
+}
+
 /* A trunk that drops below the outlet while the head is still above it (round the outside of the
  * pelvis, where no wall holds it) is not a delivery. */
 static void expulsion_needs_the_head_born(void)
@@ -265,6 +288,6 @@ static void labour_errors_are_named(void)
 
 CHECK_MAIN("labour", CASE(expulsion_profile), CASE(fetal_positions_set_the_initial_rotation),
            CASE(cardinal_movements_in_order), CASE(internal_rotation_is_a_turn_towards_the_symphysis),
-           CASE(expulsion_needs_the_head_born),
+           CASE(restitution_follows_an_internal_rotation), CASE(expulsion_needs_the_head_born),
            CASE(a_trunk_round_the_outside_is_no_delivery), CASE(arrests_say_why),
            CASE(labour_errors_are_named))

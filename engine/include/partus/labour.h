@@ -10,11 +10,11 @@ enum ptt_event {
     PT_EV_ENGAGEMENT = 0,   /* the biparietal plane (head centre) passes the inlet plane */
     PT_EV_DESCENT,          /* the leading point has descended 1 cm */
     PT_EV_FLEXION,          /* the head flexes 10 degrees on the trunk */
-    PT_EV_INTERNAL_ROTATION,/* the occiput turns 45 degrees from its start */
+    PT_EV_INTERNAL_ROTATION,/* the occiput turns 45 degrees nearer OA, or to within 15 of it */
     PT_EV_EXTENSION,        /* after flexion, the head extends below station +2 */
     PT_EV_HEAD_BORN,        /* the whole head is past the outlet plane */
-    PT_EV_RESTITUTION,      /* the born head turns 15 degrees */
-    PT_EV_EXTERNAL_ROTATION,/* the born head has turned 45 degrees */
+    PT_EV_RESTITUTION,      /* after internal rotation, the born head turns 15 degrees */
+    PT_EV_EXTERNAL_ROTATION,/* after internal rotation, the born head has turned 45 degrees */
     PT_EV_EXPULSION,        /* after the head, the trunk is past the outlet plane: delivered */
     PT_EV_ARREST,           /* no descent for labour.stall_s; see pt_arrest_reason */
     PT_NEVENT
