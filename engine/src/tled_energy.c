@@ -30,7 +30,7 @@ void ptu_tled_element_F(const pt_tled_model *m, int e, const double *u, double X
  * file gets no resolver from clang. */
 __attribute__((target_clones("avx512f", "avx2", "default"))) static void
 stretch_bound_block(const pt_tled_model *m, const double *restrict u, int e0, int n, double *restrict bound,
-                    double *restrict J)
+                    double *restrict Jout)
 {
     const int ne = m->nelem;
     const int *restrict en = m->elem;
@@ -47,7 +47,7 @@ stretch_bound_block(const pt_tled_model *m, const double *restrict u, int e0, in
         double q = (c00 + c11 + c22) / 3.0, a = c00 - q, b = c11 - q, c = c22 - q;
         double dev2 = a * a + b * b + c * c + 2.0 * (c01 * c01 + c02 * c02 + c12 * c12);
         bound[k] = (q + sqrt(dev2 * (2.0 / 3.0))) * (1.0 + 1e-12) + 1e-12;
-        J[k] = X00 * (X11 * X22 - X12 * X21) - X01 * (X10 * X22 - X12 * X20) + X02 * (X10 * X21 - X11 * X20);
+        Jout[k] = J;
     }
 }
 

@@ -32,7 +32,6 @@ static inline __attribute__((always_inline)) int element_block_impl(const pt_tle
     for (int k = 0; k < n; k++) {
         int e = e0 + k;
         PT_TLED_GRADIENT();
-        double J = X00 * (X11 * X22 - X12 * X21) - X01 * (X10 * X22 - X12 * X20) + X02 * (X10 * X21 - X11 * X20);
         /* J^(1/3) by three Halley steps from the tangent at 1: full precision for J in [0.5, 2];
          * other J are redone below with cbrt. */
         double y = 1.0 + (J - 1.0) / 3.0, y3;
@@ -148,7 +147,6 @@ volume_block(const pt_tled_model *m, const double *restrict u, double *restrict 
     for (int k = 0; k < n; k++) {
         int e = e0 + k;
         PT_TLED_GRADIENT();
-        double J = X00 * (X11 * X22 - X12 * X21) - X01 * (X10 * X22 - X12 * X20) + X02 * (X10 * X21 - X11 * X20);
         double q = 0.25 * vol[e] * (J - 1.0);
         fe[3 * e] = q;
         fe[3 * (ne + e)] = q;

@@ -24,8 +24,9 @@ double ptu_tled_element_J(const pt_tled_model *m, int e, const double *u);
 void ptu_tled_stretch_bound_block(const pt_tled_model *m, const double *u, int e0, int n, double *bound, double *J);
 
 /* Declares X00..X22, the deformation gradient F = I + sum_a (u_a - u_3) (dh_a/dX)^T of element e,
- * in the element loops that name u, en (the corners), g (dh/dX), ne and e. Written out: the
- * vectoriser handles a loop nest with one inner loop at most. */
+ * and its determinant J (ptu_det3's formula, to the last bit), in the element loops that name
+ * u, en (the corners), g (dh/dX), ne and e. Written out: the vectoriser handles a loop nest with
+ * one inner loop at most. */
 #define PT_TLED_CORNER(a)                                                                          \
     do {                                                                                         \
         int na = en[(a) * ne + e];                                                               \
@@ -41,7 +42,8 @@ void ptu_tled_stretch_bound_block(const pt_tled_model *m, const double *u, int e
     double X00 = 1, X01 = 0, X02 = 0, X10 = 0, X11 = 1, X12 = 0, X20 = 0, X21 = 0, X22 = 1;     \
     PT_TLED_CORNER(0);                                                                           \
     PT_TLED_CORNER(1);                                                                           \
-    PT_TLED_CORNER(2)
+    PT_TLED_CORNER(2);                                                                           \
+    const double J = X00 * (X11 * X22 - X12 * X21) - X01 * (X10 * X22 - X12 * X20) + X02 * (X10 * X21 - X11 * X20)
 
 /* The isochoric Neo-Hookean energy mu/2 (J^-2/3 I1 - 3) is singular at J = 0. Below this volume
  * ratio J^-2/3 is continued by its tangent line, so the energy stays C1 and its force bounded
