@@ -318,7 +318,75 @@ static void lot_and_rot_run_as_mirror_images(void)
     pt_model_free(rot);
 }
 
+/* The trunk forward of the head: labour-lot-forward-axis pushes along a uterine axis 30 degrees
+ * anterior of the inlet axis, with the fetus free to turn and its trunk held upright, and
+ * labour-rot-forward-axis is its mirror image. Pulled through the neck towards a trunk that
+ * lies in front of it, the flexed head turns its occiput anterior as it reaches the pelvic
+ * floor: LOT through LOA (rotation rising from 0), ROT through ROA (falling from 180), the two
+ * directions of the thesis's 4.7.5, and each the other's mirror image within 2 degrees. The
+ * same LOT scene with the force along the inlet axis, where the trunk stays behind the head,
+ * is the control: after 80 s it has not turned 10 degrees, where the forward axis has turned
+ * more than 45 (the internal rotation event). */
+static void the_trunk_forward_of_the_head_turns_the_occiput_anterior_either_way(void)
+{
+    pt_model *lot = scene_file("assets/scenarios/labour-lot-forward-axis.json");
+    pt_model *rot = scene_file("assets/scenarios/labour-rot-forward-axis.json");
+    json_error_t je;
+    json_t *s = json_load_file("assets/scenarios/labour-lot-forward-axis.json", 0, &je);
+    CHECK_MSG(s != NULL, "%s", je.text);
+    if (!lot || !rot || !s) return;
+    CHECK_EQ_INT(json_object_del(json_object_get(s, "labour"), "expulsion_axis"), 0);
+    char *text = json_dumps(s, 0);
+    pt_model *axial = scene_compile(text);
+    free(text);
+    json_decref(s);
+    if (!axial) return;
+    pt_data *a = pt_data_create(lot), *b = pt_data_create(rot), *c = pt_data_create(axial);
+    double worst_mirror = 0, lot_least = 0, rot_most = 180, axial_turn = 0;
+    long n = (long)(120 / lot->dt + 0.5), control = (long)(80 / lot->dt + 0.5);
+    for (long i = 0; i < n; i++) {
+        pt_step(lot, a);
+        pt_step(rot, b);
+        if (i < control) pt_step(axial, c);
+        if (i % 100) continue;
+        pt_labour_metrics ma, mb;
+        pt_labour_metrics_of(lot, a, &ma);
+        pt_labour_metrics_of(rot, b, &mb);
+        worst_mirror = fmax(worst_mirror, fabs(ma.rotation_deg - (180 - mb.rotation_deg)));
+        lot_least = fmin(lot_least, ma.rotation_deg);
+        rot_most = fmax(rot_most, mb.rotation_deg);
+    }
+    pt_labour_metrics ma, mb, mc;
+    pt_labour_metrics_of(lot, a, &ma);
+    pt_labour_metrics_of(rot, b, &mb);
+    pt_labour_metrics_of(axial, c, &mc);
+    axial_turn = fabs(mc.rotation_deg);
+    double lot_turn = pt_event_time(lot, a, PT_EV_INTERNAL_ROTATION), rot_turn = pt_event_time(rot, b, PT_EV_INTERNAL_ROTATION);
+    printf("trunk forward of the head, after 120 s: LOT at %.1f deg (internal rotation at %.1f s, engaged at %.1f s), ROT at "
+           "%.1f deg (internal rotation at %.1f s), mirror within %.2f deg, stations %+.1f and %+.1f cm; the force along "
+           "the inlet axis turned LOT %.1f deg in 80 s\n",
+           ma.rotation_deg, lot_turn, pt_event_time(lot, a, PT_EV_ENGAGEMENT), mb.rotation_deg, rot_turn, worst_mirror,
+           ma.station_cm, mb.station_cm, axial_turn);
+    CHECK(lot_turn > pt_event_time(lot, a, PT_EV_ENGAGEMENT) && pt_event_time(lot, a, PT_EV_ENGAGEMENT) > 0);
+    CHECK(rot_turn > pt_event_time(rot, b, PT_EV_ENGAGEMENT) && pt_event_time(rot, b, PT_EV_ENGAGEMENT) > 0);
+    CHECK(ma.rotation_deg > 60 && ma.rotation_deg < 100);
+    CHECK(mb.rotation_deg > 80 && mb.rotation_deg < 120);
+    CHECK(lot_least > -2 && rot_most < 182); /* never towards occiput posterior */
+    CHECK(worst_mirror < 2.0);
+    CHECK(ma.station_cm > 3 && mb.station_cm > 3); /* on the levator */
+    CHECK(pt_event_time(lot, a, PT_EV_HEAD_BORN) < 0 && pt_event_time(rot, b, PT_EV_HEAD_BORN) < 0);
+    CHECK(axial_turn < 10 && pt_event_time(axial, c, PT_EV_INTERNAL_ROTATION) < 0);
+    CHECK(a->warnings + b->warnings + c->warnings == 0);
+    pt_data_free(a);
+    pt_data_free(b);
+    pt_data_free(c);
+    pt_model_free(lot);
+    pt_model_free(rot);
+    pt_model_free(axial);
+}
+
 CHECK_MAIN("labour_scene", CASE(head_descends_onto_the_pelvic_floor_and_mass_scaling_keeps_the_outcome),
            CASE(the_step_keeps_the_outcome_through_the_birth),
            CASE(lot_and_rot_run_as_mirror_images), CASE(half_trunk_is_delivered),
-           CASE(static_sacrum_arrests_where_the_mobile_one_is_born))
+           CASE(static_sacrum_arrests_where_the_mobile_one_is_born),
+           CASE(the_trunk_forward_of_the_head_turns_the_occiput_anterior_either_way))
