@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Runs every test suite, each in its own process with a time-out, and prints the totals.
+# PARTUS_TEST_JOBS sets how many compiled suites run at once (default: the number of cores).
 # A suite reports one line per case: "PASS name" or "FAIL name". A suite that dies or
 # times out without reporting counts as one failure.
 #   tests/run.sh BUILD_DIR [PATTERN]
@@ -17,23 +18,48 @@ while IFS= read -r f; do suites+=("$f"); done < <(
   find tests/integration tests/e2e -maxdepth 1 -type f -perm -u+x \
        \( -name '*_test.py' -o -name '*_test.sh' -o -name '*_test.mjs' \) 2>/dev/null | sort)
 
-passed=0 failed=0
-for s in "${suites[@]}"; do
-  [ -n "$pattern" ] && [[ "$s" != *$pattern* ]] && continue
-  log="$logdir/$(echo "$s" | tr '/' '_').log"
-  limit=900
+# One suite into its log; its counts, exit status and seconds into the log's .result.
+limit=900
+run_suite() {
+  local s=$1 log="$logdir/$(echo "$1" | tr '/' '_').log" start rc
   start=$(date +%s)
   timeout --kill-after=10 "$limit" "$s" >"$log" 2>&1 </dev/null
   rc=$?
-  p=$(grep -c '^PASS ' "$log")
-  f=$(grep -c '^FAIL ' "$log")
+  echo "$(grep -c '^PASS ' "$log") $(grep -c '^FAIL ' "$log") $rc $(( $(date +%s) - start ))" >"$log.result"
+}
+
+passed=0 failed=0
+report() {
+  local s=$1 log="$logdir/$(echo "$1" | tr '/' '_').log" p f rc secs
+  read -r p f rc secs <"$log.result"
   if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
     f=1
     echo "FAIL $s (exit status $rc$([ "$rc" -eq 124 ] && echo ", timed out after ${limit}s"))"
   fi
   passed=$((passed + p)); failed=$((failed + f))
-  printf '%-60s %4d passed %3d failed  %4ds\n' "$s" "$p" "$f" "$(( $(date +%s) - start ))"
+  printf '%-60s %4d passed %3d failed  %4ds\n' "$s" "$p" "$f" "$secs"
   if [ "$f" -gt 0 ]; then sed 's/^/    /' "$log" | grep -v '^    PASS ' | tail -40; fi
+}
+
+# The compiled suites run in-process, so they run side by side, one per core; the integration
+# and browser suites, which start servers and browsers, one at a time after them. Lines are
+# printed in suite order either way.
+jobs_max=${PARTUS_TEST_JOBS:-$(nproc)}
+side_by_side=() one_by_one=()
+for s in "${suites[@]}"; do
+  [ -n "$pattern" ] && [[ "$s" != *$pattern* ]] && continue
+  if [[ "$s" == "$build"/* ]]; then side_by_side+=("$s"); else one_by_one+=("$s"); fi
 done
+# The validation suites, the long ones, start first: the last to finish is then a short one.
+launch=()
+for s in "${side_by_side[@]}"; do [[ "$s" == "$build"/tests/validation/* ]] && launch+=("$s"); done
+for s in "${side_by_side[@]}"; do [[ "$s" != "$build"/tests/validation/* ]] && launch+=("$s"); done
+for s in "${launch[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n; done
+  run_suite "$s" &
+done
+wait
+for s in "${side_by_side[@]}"; do report "$s"; done
+for s in "${one_by_one[@]}"; do run_suite "$s"; report "$s"; done
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
