@@ -18,12 +18,17 @@ while IFS= read -r f; do suites+=("$f"); done < <(
   find tests/integration tests/e2e -maxdepth 1 -type f -perm -u+x \
        \( -name '*_test.py' -o -name '*_test.sh' -o -name '*_test.mjs' \) 2>/dev/null | sort)
 
-# One suite into its log; its counts, exit status and seconds into the log's .result.
+# One suite into its log, with OpenMP teams of $2 threads (when given); its counts, exit status
+# and seconds into the log's .result.
 limit=900
 run_suite() {
   local s=$1 log="$logdir/$(echo "$1" | tr '/' '_').log" start rc
   start=$(date +%s)
-  timeout --kill-after=10 "$limit" "$s" >"$log" 2>&1 </dev/null
+  if [ -n "${2:-}" ]; then
+    OMP_NUM_THREADS=$2 timeout --kill-after=10 "$limit" "$s" >"$log" 2>&1 </dev/null
+  else
+    timeout --kill-after=10 "$limit" "$s" >"$log" 2>&1 </dev/null
+  fi
   rc=$?
   echo "$(grep -c '^PASS ' "$log") $(grep -c '^FAIL ' "$log") $rc $(( $(date +%s) - start ))" >"$log.result"
 }
@@ -41,10 +46,13 @@ report() {
   if [ "$f" -gt 0 ]; then sed 's/^/    /' "$log" | grep -v '^    PASS ' | tail -40; fi
 }
 
-# The compiled suites run in-process, so they run side by side, one per core; the integration
-# and browser suites, which start servers and browsers, one at a time after them. Lines are
+# The compiled suites run in-process, so they run side by side, one per core, each with the
+# cores left to it as its OpenMP threads (teams spinning on a shared core slow each other down
+# several times; the suites that compare thread counts set their own). The integration and
+# browser suites, which start servers and browsers, run one at a time after them. Lines are
 # printed in suite order either way.
 jobs_max=${PARTUS_TEST_JOBS:-$(nproc)}
+threads_each=${OMP_NUM_THREADS:-$(( $(nproc) / jobs_max > 0 ? $(nproc) / jobs_max : 1 ))}
 side_by_side=() one_by_one=()
 for s in "${suites[@]}"; do
   [ -n "$pattern" ] && [[ "$s" != *$pattern* ]] && continue
@@ -56,7 +64,7 @@ for s in "${side_by_side[@]}"; do [[ "$s" == "$build"/tests/validation/* ]] && l
 for s in "${side_by_side[@]}"; do [[ "$s" != "$build"/tests/validation/* ]] && launch+=("$s"); done
 for s in "${launch[@]}"; do
   while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n; done
-  run_suite "$s" &
+  run_suite "$s" "$threads_each" &
 done
 wait
 for s in "${side_by_side[@]}"; do report "$s"; done
