@@ -52,6 +52,10 @@ report() {
 # browser suites, which start servers and browsers, run one at a time after them. Lines are
 # printed in suite order either way.
 jobs_max=${PARTUS_TEST_JOBS:-$(nproc)}
+if ! [[ "$jobs_max" =~ ^[1-9][0-9]*$ ]]; then
+  echo "tests/run.sh: PARTUS_TEST_JOBS must be a whole number from 1 up, not '$jobs_max'" >&2
+  exit 2
+fi
 threads_each=${OMP_NUM_THREADS:-$(( $(nproc) / jobs_max > 0 ? $(nproc) / jobs_max : 1 ))}
 side_by_side=() one_by_one=()
 for s in "${suites[@]}"; do
