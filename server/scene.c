@@ -14,7 +14,7 @@ const char *const pd_metric_names[PD_NMETRIC] = {
     "neck_force_x_n", "neck_force_y_n", "neck_force_z_n",
     "neck_stretch_m", "kinetic_energy_j", "sim_time_s",
     "leading_y_m", "station_cm", "rotation_deg", "expulsion_n",
-    "tissue_force_n", "tissue_max_stretch",
+    "tissue_force_n", "tissue_max_stretch", "bone_force_n",
 };
 
 double pd_tissue_stretch(const pt_model *m, const pt_data *d)
@@ -36,6 +36,19 @@ static double tissue_force(const pt_model *m, const pt_data *d)
     return sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
 }
 
+/* Magnitude of the total force the collision meshes (the bones) exert on the bodies that touch
+ * them (N): in a labour scene, on the fetus. */
+static double bone_force(const pt_model *m, const pt_data *d)
+{
+    double f[3] = {0, 0, 0};
+    for (int i = 0; i < pt_contact_count(m, d); i++) {
+        pt_contact c;
+        if (pt_contact_get(m, d, i, &c) != PT_OK) continue;
+        for (int k = 0; k < 3; k++) f[k] += c.force[k];
+    }
+    return sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+}
+
 void pd_metric_values(const pt_model *m, const pt_data *d, double max_stretch, float out[PD_NMETRIC])
 {
     pt_metrics_t mt;
@@ -47,7 +60,7 @@ void pd_metric_values(const pt_model *m, const pt_data *d, double max_stretch, f
                                   mt.neck_force[0], mt.neck_force[1], mt.neck_force[2],
                                   mt.neck_stretch, mt.kinetic_energy, mt.time,
                                   lm.leading_y, lm.station_cm, lm.rotation_deg, lm.expulsion_n,
-                                  tissue_force(m, d), max_stretch};
+                                  tissue_force(m, d), max_stretch, bone_force(m, d)};
     for (int i = 0; i < PD_NMETRIC; i++) out[i] = (float)v[i];
 }
 

@@ -16,7 +16,7 @@
 #include <pthread.h>
 #include <stdint.h>
 
-#define PD_NMETRIC 18
+#define PD_NMETRIC 19
 #define PD_MAX_SNAPSHOTS 8
 #define PD_MAX_QUEUED_CMDS 64
 #define PD_NMASK 16            /* field sets: PD_FIELD_POSES | PD_FIELD_METRICS | PD_FIELD_TISSUES | PD_FIELD_CONTACTS */

@@ -75,6 +75,9 @@ static void csv_header(FILE *f, const pt_model *m)
         pt_tissue_get(m, i, &ti);
         fprintf(f, ",%1$s_force_n,%1$s_max_stretch,%1$s_inverted_elements", ti.name);
     }
+    for (int a = 0; a < m->nbody; a++)
+        for (int b = 0; b < m->nbody; b++)
+            if (pt_contact_pair_exists(m, a, b)) fprintf(f, ",contact_%s_%s_n", m->body_name[a], m->body_name[b]);
     fprintf(f, ",kinetic_energy_j\n");
 }
 
@@ -103,6 +106,13 @@ static int csv_row(FILE *f, const pt_model *m, const pt_data *d, plot_series *pl
         fprintf(f, ",%.6g,%.6g,%d", sqrt(st.force[0] * st.force[0] + st.force[1] * st.force[1] + st.force[2] * st.force[2]),
                 sn.max_stretch, sn.inverted);
     }
+    for (int a = 0; a < m->nbody; a++)
+        for (int b = 0; b < m->nbody; b++) {
+            double c[3];
+            if (!pt_contact_pair_exists(m, a, b)) continue;
+            pt_contact_force_between(m, d, a, b, c);
+            fprintf(f, ",%.6g", sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]));
+        }
     fprintf(f, ",%.9g\n", x.kinetic_energy);
     return plot_append(plot, d->time, 100.0 * l.leading_y, l.rotation_deg, x.neck_flexion / PT_DEG,
                        x.neck_lateral / PT_DEG, l.expulsion_n);

@@ -196,3 +196,27 @@ int pt_contact_get(const pt_model *m, const pt_data *d, int i, pt_contact *out)
     }
     return PT_ERANGE;
 }
+
+int pt_contact_pair_exists(const pt_model *m, int a, int b)
+{
+    const pt_contact_model *cm = m->contact;
+    for (int p = 0; cm && p < cm->npair; p++)
+        if (cm->convex_body[cm->pair_convex[p]] == a && cm->mesh[cm->pair_mesh[p]].body == b) return 1;
+    return 0;
+}
+
+int pt_contact_force_between(const pt_model *m, const pt_data *d, int a, int b, double f[3])
+{
+    f[0] = f[1] = f[2] = 0;
+    const pt_contact_model *cm = m->contact;
+    int n = 0;
+    for (int p = 0; cm && p < cm->npair; p++) {
+        if (cm->convex_body[cm->pair_convex[p]] != a || cm->mesh[cm->pair_mesh[p]].body != b) continue;
+        int np = (int)d->contact_state[1 + (size_t)p * PT_CONTACT_PAIR_STRIDE];
+        const double *fp = d->contact_force + (size_t)p * PT_MANIFOLD_MAX * 3;
+        for (int i = 0; i < np; i++)
+            for (int j = 0; j < 3; j++) f[j] += fp[3 * i + j];
+        n += np;
+    }
+    return n;
+}

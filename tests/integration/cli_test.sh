@@ -80,6 +80,28 @@ ok = (t['name'] == 'block' and t['elements'] == 8 * 3 * 8 * 5 and t['mass_scale'
 sys.exit(0 if ok else 1)"; then
   pass run_reports_tissues; else fail run_reports_tissues "rc=$rc $out $(cat "$tmp/tissue/summary.json" 2>/dev/null)"; fi
 
+# run: the bony contact force on each body from each body carrying meshes, as columns of the
+# metrics; a ball at rest on one of two floors is held by its weight from that floor alone
+cat >"$tmp/floors.json" <<'JSON'
+{"name": "two-floors", "time_step_s": 0.001, "duration_s": 1.5, "gravity": true,
+ "bodies": [{"name": "floor", "mass_kg": 1, "fixed": true, "inertia_kg_m2": [1, 1, 1]},
+            {"name": "shelf", "mass_kg": 1, "fixed": true, "inertia_kg_m2": [1, 1, 1], "position_m": [0.5, 0.3, 0]},
+            {"name": "ball", "mass_kg": 1.3, "linear_damping_ns_per_m": 20, "position_m": [0.013, 0.042, -0.021],
+             "shape": {"type": "sphere", "size_m": [0.04, 0, 0]}}],
+ "contact": {"meshes": [{"body": "floor", "grid": {"size_m": [1, 0, 1], "cells": [20, 0, 20]}},
+                        {"body": "shelf", "grid": {"size_m": [0.2, 0, 0.2], "cells": [4, 0, 4]}}]}}
+JSON
+out=$("$partus" run "$tmp/floors.json" --out "$tmp/floors" 2>&1); rc=$?
+if [ $rc -eq 0 ] && /usr/bin/python3 -c "
+import csv, sys
+rows = list(csv.DictReader(open('$tmp/floors/metrics.csv')))
+last = rows[-1]
+ok = ('contact_ball_floor_n' in last and 'contact_ball_shelf_n' in last and 'contact_floor_ball_n' not in last
+      and abs(float(last['contact_ball_floor_n']) - 1.3 * 9.81) < 0.01 * 1.3 * 9.81
+      and float(last['contact_ball_shelf_n']) == 0 and float(rows[0]['contact_ball_floor_n']) == 0)
+sys.exit(0 if ok else 1)"; then
+  pass run_reports_contact_forces_by_body; else fail run_reports_contact_forces_by_body "rc=$rc $out $(head -1 "$tmp/floors/metrics.csv" 2>/dev/null) $(tail -1 "$tmp/floors/metrics.csv" 2>/dev/null)"; fi
+
 # the reports stay valid JSON whatever the scenario's path holds (quotes, backslashes, tabs)
 odd="$tmp/odd \"quoted\" back\\slash	tab.json"
 cp assets/scenarios/neck-bench.json "$odd"

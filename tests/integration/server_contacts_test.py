@@ -51,6 +51,8 @@ async def ball_weight_rests_on_its_contacts():
     assert all(names[c["body_a"]] == "ball" and names[c["body_b"]] == "floor" and c["tissue"] is None for c in cs), cs
     total = sum(c["force"] for c in cs)
     assert abs(total - mass * G) < 0.01 * mass * G, f"normal forces add up to {total} N, the ball weighs {mass * G} N"
+    bone = f["metrics"][scene["metrics"].index("bone_force_n")]
+    assert abs(bone - mass * G) < 0.01 * mass * G, f"the bone_force_n metric is {bone} N, the ball weighs {mass * G} N"
     for c in cs:
         assert abs(c["normal"][1] - 1) < 1e-3, f"normal {c['normal']} is not the floor's"
         assert abs(c["point"][1]) < 2e-3, f"contact point {c['point']} is not at the floor"

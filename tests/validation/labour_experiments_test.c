@@ -1,11 +1,12 @@
 /* The thesis's experiments on the labour scene, stepped side by side with what they are
  * compared with: static against mobile sacrum (4.2), LOT against its mirror image ROT with the
  * fetus free to turn, and the trunk in front of the head (labour-lot-forward-axis and its ROT)
- * against the same scene with the force along the inlet axis. */
+ * against the same scene with the force along the inlet axis, and what holds that head up. */
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
 
+#include "partus/anatomy.h"
 #include "scene.h"
 
 static pt_model *scene_file(const char *path)
@@ -123,6 +124,45 @@ static void lot_and_rot_run_as_mirror_images(void)
     pt_model_free(rot);
 }
 
+/* What holds the forward-axis head up on the levator: the trunk, pushed forward with it, rests
+ * on the top of the pubic symphysis and carries more of the fetus along the inlet axis than the
+ * levator does under the head. The force is summed over the trunk's contact points with the
+ * hip bones; where they act is their force-weighted centroid, on the pubic crest beside the
+ * symphysis of the scene's gynecoid pelvis (built here on its own). */
+static void trunk_rests_on_the_symphysis(const pt_model *m, const pt_data *d)
+{
+    int trunk = pt_body_index(m, "trunk"), pelvis = pt_body_index(m, "pelvis");
+    double f[3], at[3] = {0, 0, 0}, w = 0;
+    int n = pt_contact_force_between(m, d, trunk, pelvis, f);
+    for (int i = 0; i < pt_contact_count(m, d); i++) {
+        pt_contact c;
+        pt_contact_get(m, d, i, &c);
+        if (c.body_a != trunk || c.body_b != pelvis) continue;
+        double fm = sqrt(c.force[0] * c.force[0] + c.force[1] * c.force[1] + c.force[2] * c.force[2]);
+        for (int j = 0; j < 3; j++) at[j] += fm * c.pos[j];
+        w += fm;
+    }
+    pt_tissue_status st;
+    CHECK_EQ_INT(pt_tissue_status_get(m, d, 0, &st), PT_OK);
+    pt_pelvimetry pm;
+    pt_pelvis pv;
+    char err[512];
+    CHECK_EQ_INT(pt_pelvimetry_preset(PTT_GYNECOID, &pm), 0);
+    if (pt_anatomy_pelvis_procedural(&pm, &pv, err, sizeof err) != 0) {
+        CHECK_MSG(0, "%s", err);
+        return;
+    }
+    pt_vec3 top = pv.lm.symph_top;
+    pt_anatomy_pelvis_free(&pv);
+    double off = w > 0 ? sqrt(pow(at[0] / w - top.x, 2) + pow(at[1] / w - top.y, 2) + pow(at[2] / w - top.z, 2)) : INFINITY;
+    printf("at %.0f s the trunk rests on the pelvis with %.1f N along the inlet axis (%d points, %.1f cm from the top of the "
+           "symphysis); the levator holds the head with %.1f N along it\n",
+           d->time, f[1], n, 100 * off, st.force[1]);
+    CHECK(n > 0 && f[1] > 10);
+    CHECK(off < 0.03);
+    CHECK(f[1] > 2 * st.force[1]);
+}
+
 /* The trunk forward of the head: labour-lot-forward-axis pushes along a uterine axis 30 degrees
  * anterior of the inlet axis, with the fetus free to turn and its trunk held upright, and
  * labour-rot-forward-axis is its mirror image. Pulled through the neck towards a trunk that
@@ -182,6 +222,7 @@ static void the_trunk_forward_of_the_head_turns_the_occiput_anterior_either_way(
     CHECK(pt_event_time(lot, a, PT_EV_HEAD_BORN) < 0 && pt_event_time(rot, b, PT_EV_HEAD_BORN) < 0);
     CHECK(axial_turn < 10 && pt_event_time(axial, c, PT_EV_INTERNAL_ROTATION) < 0);
     CHECK(a->warnings + b->warnings + c->warnings == 0);
+    trunk_rests_on_the_symphysis(lot, a);
     pt_data_free(a);
     pt_data_free(b);
     pt_data_free(c);

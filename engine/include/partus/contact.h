@@ -22,6 +22,14 @@ int pt_contact_count(const pt_model *m, const pt_data *d);
 /* Contact i (0 <= i < pt_contact_count); PT_ERANGE when i is out of range. */
 int pt_contact_get(const pt_model *m, const pt_data *d, int i, pt_contact *out);
 
+/* Whether body a collides with a collision mesh that body b carries (1) or not (0). */
+int pt_contact_pair_exists(const pt_model *m, int a, int b);
+
+/* The total force on body a from the meshes that body b carries, over the last step (N, pelvis
+ * frame, summed over the points of every such pair); returns the number of points summed, 0 with
+ * f zero when they do not touch. */
+int pt_contact_force_between(const pt_model *m, const pt_data *d, int a, int b, double f[3]);
+
 /* The collision meshes of the model (the contact section's meshes), for export and the viewer.
  * Vertices are in the mesh frame, which sits at pos, quat in the frame of the body carrying it. */
 typedef struct {
