@@ -56,6 +56,24 @@ double labour_expulsion(const pt_model *m, const pt_data *d)
     return f;
 }
 
+/* The direction of the push: the expulsion axis (the uterus's), turning to the fetal axis, from
+ * the trunk's centre to the head's, between the two stations (linear in the station of the
+ * last update): once the head is deep in the pelvis the fundus pushes it along the fetal spine. */
+static pt_vec3 expulsion_direction(const pt_model *m, const pt_data *d)
+{
+    pt_vec3 uterine = ptu_v3_load(m->expulsion_axis);
+    double from = P(m, d, PT_LP_FETAL_FROM), to = P(m, d, PT_LP_FETAL_TO), station = d->labour_out[1];
+    double w = to > from ? (station - from) / (to - from) : station >= from;
+    if (!(w > 0)) return uterine;
+    pt_vec3 fetal = ptu_v3_sub(ptu_v3_load(&d->body_pos[3 * m->head_body]), ptu_v3_load(&d->body_pos[3 * m->trunk_body]));
+    double n = ptu_v3_norm(fetal);
+    if (!(n > 1e-9)) return uterine;
+    w = fmin(w, 1.0);
+    pt_vec3 dir = ptu_v3_add(ptu_v3_scale(uterine, 1 - w), ptu_v3_scale(fetal, w / n));
+    double dn = ptu_v3_norm(dir);
+    return dn > 1e-9 ? ptu_v3_scale(dir, 1 / dn) : uterine;
+}
+
 void labour_apply(rigid_system *s)
 {
     const pt_model *m = s->m;
@@ -66,7 +84,7 @@ void labour_apply(rigid_system *s)
     int t = m->trunk_body;
     pt_quat q = ptu_q_load(&d->body_quat[4 * t]);
     pt_vec3 at = ptu_v3_add(ptu_v3_load(&d->body_pos[3 * t]), ptu_q_rotate(q, ptu_v3_load(m->expulsion_point)));
-    rigid_system_force_at(s, t, at, ptu_v3_scale(ptu_v3_load(m->expulsion_axis), f));
+    rigid_system_force_at(s, t, at, ptu_v3_scale(expulsion_direction(m, d), f));
 }
 
 /* The farthest point of the head's ellipsoid (or sphere) along unit dir, pelvis frame. */

@@ -13,6 +13,8 @@ enum ptt_labour_param {
     PT_LP_AFTER_HEAD,       /* factor applied once the head is born */
     PT_LP_OVERRIDE,         /* N, a manual force replacing the profile; < 0 = off */
     PT_LP_STALL,            /* s without descent before an arrest is declared */
+    PT_LP_FETAL_FROM,       /* cm, station where the push starts to turn to the fetal axis */
+    PT_LP_FETAL_TO,         /* cm, station from which it runs along the fetal axis */
     PT_LABOUR_NPARAM
 };
 

@@ -68,6 +68,10 @@ void spec_read_labour(json_t *o, pt_spec *s, spec_errors *e)
         const char *path = strcmp(f->section, "expulsion") == 0 ? "labour.expulsion" : "labour";
         spec_number(from, f->key, path, f->unit, f->min, f->max, f->def, 0, &l->p[f->param], e);
     }
+    if (l->p[PT_LP_FETAL_TO] < l->p[PT_LP_FETAL_FROM])
+        spec_errorf(e, "labour.expulsion.fetal_axis_to_station_cm",
+                    "(%g cm) must not lie above fetal_axis_from_station_cm (%g cm): the push turns as the head descends",
+                    l->p[PT_LP_FETAL_TO], l->p[PT_LP_FETAL_FROM]);
 }
 
 /* Fetal frame to pelvis frame for a position: the vertex down (-y), the occiput (-z of the

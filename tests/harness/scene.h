@@ -20,6 +20,17 @@ static inline pt_model *scene_compile(const char *json)
     return m;
 }
 
+/* Loads and compiles a scenario file (paths relative to the repository root). */
+static inline pt_model *scene_file(const char *path)
+{
+    char err[4096];
+    pt_spec *s = pt_spec_load(path, err, sizeof err);
+    pt_model *m = s ? pt_compile(s, err, sizeof err) : NULL;
+    pt_spec_free(s);
+    CHECK_MSG(m != NULL, "%s: %s", path, err);
+    return m;
+}
+
 static inline void scene_run(const pt_model *m, pt_data *d, double seconds)
 {
     long n = (long)(seconds / m->dt + 0.5);

@@ -53,6 +53,55 @@ static void expulsion_profile(void)
     pt_model_free(m);
 }
 
+/* The push turns from the expulsion axis to the fetal axis (trunk centre to head centre) between
+ * two stations. A free trunk beside a fixed head, with no neck and nothing else acting on it,
+ * takes the push alone: its change of velocity over a step is the push times dt over its mass,
+ * so its direction is the push's. The head is placed at stations 0 (above the turn), 4 (half way
+ * from 2 to 6) and 8 (beyond it); the trunk sits 10 cm beside and above it, so the fetal axis is
+ * 45 degrees off the expulsion axis (straight down). */
+static void the_push_turns_to_the_fetal_axis_as_the_head_descends(void)
+{
+    const double station[3] = {0, 4, 8}, weight[3] = {0, 0.5, 1};
+    for (int k = 0; k < 3; k++) {
+        double y = 0.05 - 0.04 - station[k] / 100; /* the leading point 5 cm below the centre */
+        char json[2048];
+        snprintf(json, sizeof json,
+                 "{\"time_step_s\": 0.001, \"bodies\": ["
+                 "{\"name\": \"head\", \"mass_kg\": 1.5, \"fixed\": true, \"position_m\": [0, %.17g, 0],"
+                 " \"shape\": {\"type\": \"ellipsoid\", \"size_m\": [0.047, 0.05, 0.0575]}},"
+                 "{\"name\": \"trunk\", \"mass_kg\": 2.5, \"inertia_kg_m2\": [0.01, 0.01, 0.01], \"position_m\": [0.1, %.17g, 0]}],"
+                 "\"labour\": {\"head\": \"head\", \"trunk\": \"trunk\", \"interspinous_y_m\": -0.04, \"outlet_y_m\": -0.09,"
+                 " \"expulsion\": {\"override_n\": 100, \"fetal_axis_from_station_cm\": 2, \"fetal_axis_to_station_cm\": 6}}}",
+                 y, y + 0.1);
+        pt_model *m = scene_compile(json);
+        if (!m) return;
+        pt_data *d = pt_data_create(m);
+        int t = pt_body_index(m, "trunk");
+        pt_step(m, d); /* the station of this step's update steers the next push */
+        double v0[3] = {d->body_vel[3 * t], d->body_vel[3 * t + 1], d->body_vel[3 * t + 2]};
+        /* the fetal axis from where the trunk is when the push is taken, at the step's start */
+        double fetal[3] = {-d->body_pos[3 * t], y - d->body_pos[3 * t + 1], -d->body_pos[3 * t + 2]};
+        double fn = sqrt(fetal[0] * fetal[0] + fetal[1] * fetal[1] + fetal[2] * fetal[2]), want[3], w = 0;
+        for (int j = 0; j < 3; j++) {
+            want[j] = (j == 1 ? -(1 - weight[k]) : 0) + weight[k] * fetal[j] / fn;
+            w += want[j] * want[j];
+        }
+        w = sqrt(w);
+        pt_step(m, d);
+        double dv[3], n = 0;
+        for (int j = 0; j < 3; j++) dv[j] = d->body_vel[3 * t + j] - v0[j], n += dv[j] * dv[j];
+        n = sqrt(n);
+        pt_labour_metrics lm;
+        pt_labour_metrics_of(m, d, &lm);
+        CHECK_NEAR(lm.station_cm, station[k], 1e-9);
+        CHECK_NEAR(n, 100 * 0.001 / 2.5, 1e-9);
+        for (int j = 0; j < 3; j++) CHECK_NEAR(dv[j] / n, want[j] / w, 1e-9);
+        CHECK(k == 0 || fabs(dv[0] / n) > 0.3); /* turned off the expulsion axis */
+        pt_data_free(d);
+        pt_model_free(m);
+    }
+}
+
 static void fetal_positions_set_the_initial_rotation(void)
 {
     for (int p = 0; p < PT_NPOSITION; p++) {
@@ -277,16 +326,18 @@ static void labour_errors_are_named(void)
     char err[4096];
     const char *j = "{\"bodies\": [{\"name\": \"trunk\", \"mass_kg\": 2, \"inertia_kg_m2\": [1, 1, 1]},"
                     "{\"name\": \"head\", \"mass_kg\": 1, \"inertia_kg_m2\": [1, 1, 1]}],"
-                    "\"labour\": {\"fetal_position\": \"LOX\", \"outlet_y_m\": 0.05, \"expulsion\": {\"peak_max_n\": -5, \"pek\": 1}}}";
+                    "\"labour\": {\"fetal_position\": \"LOX\", \"outlet_y_m\": 0.05, \"expulsion\": {\"peak_max_n\": -5, \"pek\": 1,"
+                    " \"fetal_axis_from_station_cm\": 6, \"fetal_axis_to_station_cm\": 2}}}";
     CHECK(pt_spec_parse(j, strlen(j), err, sizeof err) == NULL);
     CHECK_MSG(strstr(err, "labour.fetal_position: 'LOX' is not a position"), "%s", err);
     CHECK_MSG(strstr(err, "labour.head: the head needs an ellipsoid"), "%s", err);
     CHECK_MSG(strstr(err, "labour.expulsion.peak_max_n: -5 N is outside the allowed range 0 to 1000 N"), "%s", err);
     CHECK_MSG(strstr(err, "labour.expulsion.pek: unknown field"), "%s", err);
     CHECK_MSG(strstr(err, "labour.outlet_y_m: the outlet"), "%s", err);
+    CHECK_MSG(strstr(err, "labour.expulsion.fetal_axis_to_station_cm: (2 cm) must not lie above"), "%s", err);
 }
 
-CHECK_MAIN("labour", CASE(expulsion_profile), CASE(fetal_positions_set_the_initial_rotation),
+CHECK_MAIN("labour", CASE(expulsion_profile), CASE(the_push_turns_to_the_fetal_axis_as_the_head_descends), CASE(fetal_positions_set_the_initial_rotation),
            CASE(cardinal_movements_in_order), CASE(internal_rotation_is_a_turn_towards_the_symphysis),
            CASE(restitution_follows_an_internal_rotation), CASE(expulsion_needs_the_head_born),
            CASE(a_trunk_round_the_outside_is_no_delivery), CASE(arrests_say_why),

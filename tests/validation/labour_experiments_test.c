@@ -9,16 +9,6 @@
 #include "partus/anatomy.h"
 #include "scene.h"
 
-static pt_model *scene_file(const char *path)
-{
-    char err[4096];
-    pt_spec *s = pt_spec_load(path, err, sizeof err);
-    pt_model *m = s ? pt_compile(s, err, sizeof err) : NULL;
-    pt_spec_free(s);
-    CHECK_MSG(m != NULL, "%s: %s", path, err);
-    return m;
-}
-
 /* Static against mobile sacrum (thesis 4.2): labour-static-sacrum is labour-lot with the sacrum
  * and coccyx held still. Stepped side by side, the static pelvis arrests the head transverse
  * below the spines (no descent for the scene's 60 s stall), while the mobile one, whose

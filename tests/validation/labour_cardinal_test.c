@@ -1,0 +1,102 @@
+/* The cardinal movements in one run: labour-lot-fetal-axis (and its mirror, labour-rot-fetal-axis)
+ * against the same scene without the plate that closes the outlet behind the hiatus. What the
+ * events and metrics must show is the thesis's sequence (1.2.4, Figure 4.35): internal rotation
+ * on the pelvic floor, then extension with the head forward under the pubic arch, then the birth
+ * of the head, then its restitution and external rotation; the control shows that the plate is
+ * what turns the head forward: without it the head leaves behind the levator, still flexed. */
+#include <jansson.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "scene.h"
+
+/* The LOT scene with its collision meshes on the pelvis other than the hip bones (the plate)
+ * taken out. */
+static pt_model *without_the_plate(void)
+{
+    json_error_t je;
+    json_t *s = json_load_file("assets/scenarios/labour-lot-fetal-axis.json", 0, &je);
+    CHECK_MSG(s != NULL, "%s", je.text);
+    if (!s) return NULL;
+    json_t *meshes = json_object_get(json_object_get(s, "contact"), "meshes");
+    size_t before = json_array_size(meshes);
+    for (size_t i = json_array_size(meshes); i-- > 0;)
+        if (json_object_get(json_array_get(meshes, i), "grid")) json_array_remove(meshes, i);
+    CHECK_EQ_INT((int)json_array_size(meshes), (int)before - 1);
+    char *text = json_dumps(s, 0);
+    json_decref(s);
+    pt_model *m = scene_compile(text);
+    free(text);
+    return m;
+}
+
+static double ev(const pt_model *m, const pt_data *d, int e) { return pt_event_time(m, d, e); }
+
+static void the_head_turns_extends_is_born_and_turns_again(void)
+{
+    pt_model *lot = scene_file("assets/scenarios/labour-lot-fetal-axis.json");
+    pt_model *rot = scene_file("assets/scenarios/labour-rot-fetal-axis.json");
+    pt_model *open = without_the_plate();
+    if (!lot || !rot || !open) return;
+    pt_data *a = pt_data_create(lot), *b = pt_data_create(rot), *c = pt_data_create(open);
+    int head = lot->head_body;
+    long n = (long)(320 / lot->dt + 0.5), mirror_until = (long)(120 / lot->dt + 0.5), control = (long)(130 / lot->dt + 0.5);
+    double worst_mirror = 0, most_turned = 0, z_born = NAN, z_open_born = NAN, flexion_open_born = NAN;
+    for (long i = 0; i < n; i++) {
+        pt_step(lot, a);
+        if (i < mirror_until) pt_step(rot, b);
+        if (i < control) pt_step(open, c);
+        if (isnan(z_born) && ev(lot, a, PT_EV_HEAD_BORN) >= 0) z_born = a->body_pos[3 * head + 2];
+        if (isnan(z_open_born) && ev(open, c, PT_EV_HEAD_BORN) >= 0) {
+            pt_metrics_t mt;
+            pt_metrics(open, c, &mt);
+            z_open_born = c->body_pos[3 * head + 2];
+            flexion_open_born = mt.neck_flexion / PT_DEG;
+        }
+        if (i % 100) continue;
+        pt_labour_metrics ma, mb;
+        pt_labour_metrics_of(lot, a, &ma);
+        if (ev(lot, a, PT_EV_EXTENSION) < 0) most_turned = fmax(most_turned, ma.rotation_deg);
+        if (i < mirror_until) {
+            pt_labour_metrics_of(rot, b, &mb);
+            worst_mirror = fmax(worst_mirror, fabs(ma.rotation_deg - (180 - mb.rotation_deg)));
+        }
+    }
+    const int order[] = {PT_EV_ENGAGEMENT, PT_EV_INTERNAL_ROTATION, PT_EV_EXTENSION, PT_EV_HEAD_BORN,
+                         PT_EV_RESTITUTION, PT_EV_EXTERNAL_ROTATION};
+    printf("labour-lot-fetal-axis:");
+    for (size_t k = 0; k < sizeof order / sizeof order[0]; k++) printf(" %s %.1f s", pt_event_name(order[k]), ev(lot, a, order[k]));
+    printf("; turned %.1f deg before extending, head centre %.1f cm in front of the inlet axis when born; ROT mirror within "
+           "%.2f deg over 120 s (internal rotation at %.1f s); without the plate born at %.1f s, %.1f cm behind, flexed %.1f deg\n",
+           most_turned, 100 * z_born, worst_mirror, ev(rot, b, PT_EV_INTERNAL_ROTATION), ev(open, c, PT_EV_HEAD_BORN),
+           -100 * z_open_born, flexion_open_born);
+    /* descent and flexion first, then each movement after the one before it */
+    CHECK(ev(lot, a, PT_EV_DESCENT) >= 0 && ev(lot, a, PT_EV_DESCENT) < ev(lot, a, PT_EV_INTERNAL_ROTATION));
+    CHECK(ev(lot, a, PT_EV_FLEXION) >= 0 && ev(lot, a, PT_EV_FLEXION) < ev(lot, a, PT_EV_INTERNAL_ROTATION));
+    for (size_t k = 0; k < sizeof order / sizeof order[0]; k++) {
+        CHECK_MSG(ev(lot, a, order[k]) >= 0, "no %s", pt_event_name(order[k]));
+        if (k > 0) CHECK_MSG(ev(lot, a, order[k]) > ev(lot, a, order[k - 1]), "%s before %s", pt_event_name(order[k]),
+                             pt_event_name(order[k - 1]));
+    }
+    CHECK(ev(lot, a, PT_EV_ARREST) < 0);
+    /* internal rotation through LOA, the ROT scene through ROA as its mirror image */
+    CHECK(most_turned > 45 && most_turned < 100);
+    CHECK(worst_mirror < 2.0);
+    CHECK(ev(rot, b, PT_EV_INTERNAL_ROTATION) > 0);
+    /* extended forward under the pubic arch: the born head's centre in front of the inlet axis */
+    CHECK(z_born > 0.02);
+    /* without the plate: born behind the inlet axis, still flexed, with no extension before it */
+    CHECK(ev(open, c, PT_EV_HEAD_BORN) > 0);
+    CHECK(z_open_born < -0.01);
+    CHECK(flexion_open_born > 30);
+    CHECK(ev(open, c, PT_EV_EXTENSION) < 0 || ev(open, c, PT_EV_EXTENSION) > ev(open, c, PT_EV_HEAD_BORN));
+    CHECK(a->warnings + b->warnings + c->warnings == 0);
+    pt_data_free(a);
+    pt_data_free(b);
+    pt_data_free(c);
+    pt_model_free(lot);
+    pt_model_free(rot);
+    pt_model_free(open);
+}
+
+CHECK_MAIN("labour_cardinal", CASE(the_head_turns_extends_is_born_and_turns_again))
