@@ -3,7 +3,9 @@
 // assets/scenarios/tissue-demo.json: the force of the soft tissue on the fetus rises to the
 // sphere's weight as it comes to rest on the block and to weight + load under the scenario's
 // load; the largest stretch leaves 1 as the block is pressed; both are what the server reports
-// and are in the CSV export. A scene without soft tissue says it has neither.
+// and are in the CSV export. A scene without soft tissue says it has neither (and, without
+// collision meshes, no bone force). In labour-lot the bones' force on the fetus is plotted as
+// the server reports it.
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { Daemon, ROOT, ARTIFACTS, launch, openViewer, screenshot, runCases, check, waitFor } from './harness.mjs';
@@ -73,6 +75,39 @@ async function no_tissue_no_tissue_plots() {
     check(s.plotPoints.stretch === 0, 'stretch plotted for a scene without tissue');
     const title = await page.locator('.plot-tissueForce .u-title').textContent();
     check(title.endsWith('not in this scenario'), `title "${title}"`);
+    const bone = await page.locator('.plot-boneForce .u-title').textContent();
+    check(bone.endsWith('not in this scenario'), `a scene without collision meshes has a bone force plot titled "${bone}"`);
+    await page.close();
+  } finally {
+    await daemon.stop();
+  }
+}
+
+// The bones' push on the fetus in labour-lot: nothing before the head reaches the inlet, then,
+// once it rests on the sacrum, coccyx and hip bones at 40 s, what the server reports as
+// bone_force_n.
+async function bone_force_is_plotted() {
+  const daemon = await new Daemon('labour-lot.json').start();
+  try {
+    const page = await openViewer(browser, daemon, 'instructor');
+    const title = await page.locator('.plot-boneForce .u-title').textContent();
+    check(title === 'Bone force on the fetus (N)', `bone force plot titled "${title}"`);
+    await waitFor(page, (x) => x.running, 'the scene never started running');
+    await req(page, 'pause');
+    await req(page, 'reset');
+    await waitFor(page, (x) => !x.running && x.simTime === 0, 'the scene did not stay paused at 0 after reset');
+    const at = async (n) => {
+      const t = (await req(page, 'step', { n })).time_s;
+      const s = await waitFor(page, (x) => Math.abs(x.simTime - t) < 1e-9 && x.plotLast.boneForce !== null && x.plotPoints.boneForce >= x.samples,
+                              `plots never reached t = ${t} s`);
+      return { s, m: await req(page, 'get_metrics') };
+    };
+    const early = await at(500);
+    check(early.s.plotLast.boneForce === 0 && early.m.bone_force_n === 0, `bone force ${early.s.plotLast.boneForce} N at 1 s, above the inlet`);
+    const later = await at(19500);
+    check(later.m.bone_force_n > 1, `the server reports ${later.m.bone_force_n} N of bone force at 40 s`);
+    check(Math.abs(later.s.plotLast.boneForce - later.m.bone_force_n) < 1e-4 * later.m.bone_force_n,
+          `plotted ${later.s.plotLast.boneForce} N, the server reports ${later.m.bone_force_n} N`);
     await page.close();
   } finally {
     await daemon.stop();
@@ -80,6 +115,7 @@ async function no_tissue_no_tissue_plots() {
 }
 
 browser = await launch();
-const failures = await runCases('tissue_plots', [tissue_force_and_stretch_are_plotted_and_exported, no_tissue_no_tissue_plots]);
+const failures = await runCases('tissue_plots', [tissue_force_and_stretch_are_plotted_and_exported, no_tissue_no_tissue_plots,
+                                                 bone_force_is_plotted]);
 await browser.close();
 process.exit(failures ? 1 : 0);

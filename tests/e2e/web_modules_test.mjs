@@ -48,6 +48,13 @@ test('tissue_quantities_only_with_tissue', () => {
   eq([q.tissueForce.index, q.tissueForce.unit, q.stretch.index, q.stretch.scale], [1, 'N', 2, 1], 'a scene with tissue');
 });
 
+test('bone_force_only_with_collision_meshes', () => {
+  const names = ['sim_time_s', 'bone_force_n'];
+  eq(resolveQuantities(names, false, false, false).boneForce.index, -1, 'a scene without collision meshes');
+  const q = resolveQuantities(names, false, false, true);
+  eq([q.boneForce.index, q.boneForce.unit, q.boneForce.title], [1, 'N', 'Bone force on the fetus'], 'a scene with them');
+});
+
 test('series_resets_when_time_goes_back_and_exports_csv', () => {
   const s = new Series();
   s.reset(['a_m', 'b_rad']);

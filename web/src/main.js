@@ -199,7 +199,8 @@ function setScene(desc) {
   state.labour = false;
   labourSigns = LABOUR_SIGNS.map((n) => metricNames.indexOf(n)).filter((i) => i >= 0);
   state.tissues = (desc.tissues || []).length > 0;
-  quantities = resolveQuantities(metricNames, false, state.tissues);
+  state.contact = (desc.bodies || []).some((b) => b.mesh_url);
+  quantities = resolveQuantities(metricNames, false, state.tissues, state.contact);
   series.reset(metricNames);
   timeline.reset();
   state.startRotation = null;
@@ -230,7 +231,7 @@ function onFrame(frame) {
     // The labour metrics are all 0 without a labour section: plot them once they say something.
     if (!state.labour && labourSigns.some((i) => frame.metrics[i] !== 0)) {
       state.labour = true;
-      quantities = resolveQuantities(metricNames, true, state.tissues);
+      quantities = resolveQuantities(metricNames, true, state.tissues, state.contact);
       plots.setQuantities(quantities);
     }
   }

@@ -1,12 +1,12 @@
 // Live plots in the layout of the thesis's figures: descent, rotation, flexion/extension and
 // lateral bending over time, the expulsion force beneath, beside it the soft tissues' force on the
-// fetus and the pelvic floor's largest stretch. A quantity the scenario does not provide shows as
-// an empty plot saying so.
+// fetus, the pelvic floor's largest stretch and the bones' force on the fetus. A quantity the
+// scenario does not provide shows as an empty plot saying so.
 import uPlot from 'uplot';
 import { PLOT_KEYS } from './quantities.js';
 
 const COLOURS = { descent: '#4fc3f7', rotation: '#ffb74d', flexion: '#81c784', lateral: '#e57373', force: '#ba68c8',
-                  tissueForce: '#f06292', stretch: '#4db6ac' };
+                  tissueForce: '#f06292', stretch: '#4db6ac', boneForce: '#fff176' };
 
 export class Plots {
   constructor(container) {

@@ -4,7 +4,7 @@
 const DEG = 180 / Math.PI;
 
 // labour: the engine reports these only for a scene with a labour section (0 otherwise);
-// tissue: only for a scene with soft tissue.
+// tissue: only for a scene with soft tissue; contact: only for a scene with collision meshes.
 export const QUANTITIES = [
   { key: 'descent', title: 'Descent: leading point y', unit: 'mm', names: ['leading_y_m'], scale: 1000, labour: true },
   { key: 'rotation', title: 'Rotation (0 = LOT, 90 = OA)', unit: 'deg', names: ['rotation_deg'], scale: 1, labour: true },
@@ -14,18 +14,19 @@ export const QUANTITIES = [
   { key: 'force', title: 'Expulsion force', unit: 'N', names: ['expulsion_n'], scale: 1, labour: true },
   { key: 'tissueForce', title: 'Tissue force on the fetus', unit: 'N', names: ['tissue_force_n'], scale: 1, tissue: true },
   { key: 'stretch', title: 'Pelvic floor: largest stretch', unit: 'ratio', names: ['tissue_max_stretch'], scale: 1, tissue: true },
+  { key: 'boneForce', title: 'Bone force on the fetus', unit: 'N', names: ['bone_force_n'], scale: 1, contact: true },
 ];
 
-export const PLOT_KEYS = ['descent', 'rotation', 'flexion', 'lateral', 'force', 'tissueForce', 'stretch'];
+export const PLOT_KEYS = ['descent', 'rotation', 'flexion', 'lateral', 'force', 'tissueForce', 'stretch', 'boneForce'];
 // Metrics that are non-zero in a scene with a labour section.
 export const LABOUR_SIGNS = ['leading_y_m', 'station_cm'];
 
 // For each plot key: {title, unit, index (into the metrics block) or -1, scale, name}.
-export function resolveQuantities(metricNames, labour, tissues = false) {
+export function resolveQuantities(metricNames, labour, tissues = false, contact = false) {
   const out = {};
   for (const key of PLOT_KEYS) {
     out[key] = { key, title: QUANTITIES.find((q) => q.key === key).title, unit: '', index: -1, scale: 1 };
-    for (const q of QUANTITIES.filter((c) => c.key === key && (labour || !c.labour) && (tissues || !c.tissue))) {
+    for (const q of QUANTITIES.filter((c) => c.key === key && (labour || !c.labour) && (tissues || !c.tissue) && (contact || !c.contact))) {
       const name = q.names.find((n) => metricNames.includes(n));
       if (name) { out[key] = { key, title: q.title, unit: q.unit, index: metricNames.indexOf(name), scale: q.scale, name, labour: !!q.labour }; break; }
     }
