@@ -10,8 +10,7 @@
 
 #include "scene.h"
 
-/* The LOT scene with its collision meshes on the pelvis other than the hip bones (the plate)
- * taken out. */
+/* The LOT scene with its one grid mesh, the plate, taken out. */
 static pt_model *without_the_plate(void)
 {
     json_error_t je;

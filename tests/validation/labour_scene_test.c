@@ -166,13 +166,7 @@ static void the_step_keeps_the_outcome_through_the_birth(void)
  * turns it, with the trunk in front). */
 static void half_trunk_is_delivered(void)
 {
-    FILE *f = fopen("assets/scenarios/labour-half-trunk.json", "rb");
-    CHECK(f != NULL);
-    if (!f) return;
-    static char json[1 << 16];
-    json[fread(json, 1, sizeof json - 1, f)] = 0;
-    fclose(f);
-    pt_model *m = scene_compile(json);
+    pt_model *m = scene_file("assets/scenarios/labour-half-trunk.json");
     if (!m) return;
     pt_data *d = pt_data_create(m);
     int trunk = pt_body_index(m, "trunk");
