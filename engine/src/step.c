@@ -112,6 +112,7 @@ void pt_step(const pt_model *m, pt_data *d)
         /* The same motion would invert the tissue again: it and the bodies pressing on it stop,
          * and for this step the tissue relaxes on its own, without contact. */
         tissue_stop(m, d);
+        tissue_estimate_now(m, d);
         pt_state_save(m, d, backup);
         if (tissue_advance(m, d, NULL, 0) != 0) pt_state_load(m, d, backup);
     }

@@ -52,6 +52,9 @@ int pt_tissue_status_get(const pt_model *m, const pt_data *d, int i, pt_tissue_s
     const double *clock = d->tissue_clock + (size_t)i * PT_TISSUE_CLOCK_STRIDE;
     out->substeps = (long)clock[2];
     out->rollbacks = (int)clock[3];
+    out->substep = clock[0];
+    const double *p = d->param + t->param_adr;
+    out->max_frequency = clock[4] * sqrt(p[PT_TP_BULK] + 4.0 / 3.0 * p[PT_TP_SHEAR]);
     return PT_OK;
 }
 

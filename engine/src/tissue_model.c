@@ -108,8 +108,9 @@ size_t tissue_arena_bytes(const pt_model *m)
 {
     /* per node: world positions now and one substep earlier, the index of a node the projection
      * moved, whether it was projected and its push on the body; per element: whether it was
-     * checked and its index in the list of those to check; the start-of-step poses */
+     * checked and its index in the list of those to check; the start-of-step poses; and the
+     * frequency estimate's 15 doubles per node, taken and released before the rest */
     if (!m->tissues) return 0;
-    return (6 * sizeof(double) + sizeof(int) + 1 + sizeof(pt_wrench)) * tissue_node_len(m) +
+    return (21 * sizeof(double) + sizeof(int) + 1 + sizeof(pt_wrench)) * tissue_node_len(m) +
            (1 + sizeof(int)) * tissue_elem_len(m) + 7 * sizeof(double) * (size_t)m->nbody + 512;
 }

@@ -52,7 +52,9 @@ size_t tissue_contact_len(const pt_model *m); /* doubles of pt_data.tissue_conta
 size_t tissue_clock_len(const pt_model *m);   /* doubles of pt_data.tissue_clock */
 size_t tissue_arena_bytes(const pt_model *m);
 
-/* The doubles of pt_data.tissue_clock per tissue: substep h, time, substeps, rollbacks. */
-#define PT_TISSUE_CLOCK_STRIDE 4
+/* The doubles of pt_data.tissue_clock per tissue: substep h, time, substeps, rollbacks, the
+ * largest frequency last estimated over sqrt(K + 4G/3) (tissue_step.c) and when the next
+ * estimate is due. */
+#define PT_TISSUE_CLOCK_STRIDE 6
 
 #endif

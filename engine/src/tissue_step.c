@@ -50,6 +50,49 @@ static pt_tled_model runtime_tled(const pt_tissue *t, const double *param)
     return tl;
 }
 
+/* The compiled substep bounds the frequencies of the mesh at rest. A tissue stretched several
+ * times over (the levator by the ischial spine, late in the second stage) stiffens past it and
+ * the central difference step grows without bound. So the tissue's largest frequency is
+ * estimated again from the state (Lanczos, pt_tled_max_frequency) and the substep kept within
+ * FREQUENCY_SAFETY of 2 / omega. The estimate costs FREQUENCY_STEPS + 1 force evaluations; it is
+ * repeated every FREQUENCY_EVERY_S of the tissue's time while the substep has room to spare, and
+ * up to ten times as often as the room runs out. The clock keeps omega over sqrt(K + 4G/3), so
+ * that a stiffness changed at run time scales it until the next estimate, and the time the next
+ * one is due: both are state, so a run replays. */
+#define FREQUENCY_EVERY_S 0.5
+#define FREQUENCY_SAFETY 0.9
+#define FREQUENCY_STEPS 8
+
+static int follow_stiffening(const pt_model *m, pt_data *d, const pt_tissue *t, pt_tled_model *tl, double *clock)
+{
+    const double modulus = tl->material.bulk + 4.0 / 3.0 * tl->material.shear, compiled = tl->dt_stable;
+    const int due = clock[1] >= clock[5];
+    if (due) {
+        size_t mark = arena_mark(d);
+        double *work = arena_take(d, 15 * sizeof(double) * (size_t)tl->nnode);
+        double omega = pt_tled_max_frequency(tl, d->tissue_u + 3 * (size_t)t->node_adr,
+                                             d->tissue_fe + 12 * (size_t)t->elem_adr, work, FREQUENCY_STEPS);
+        arena_release(d, mark);
+        if (omega < 0) return -1;
+        clock[4] = omega / sqrt(modulus);
+    }
+    double omega = clock[4] * sqrt(modulus);
+    if (omega > 0) tl->dt_stable = fmin(compiled, FREQUENCY_SAFETY * 2.0 / omega);
+    if (due) {
+        double ratio = m->dt / tl->dt_stable;
+        double h = m->dt / (ratio > 1 ? ceil(ratio * (1.0 - 1e-12)) : 1.0);
+        double room = 1.0 - omega * h / (2.0 * FREQUENCY_SAFETY);
+        clock[5] = clock[1] + FREQUENCY_EVERY_S * fmin(1.0, fmax(0.1, room / 0.2));
+    }
+    return 0;
+}
+
+void tissue_estimate_now(const pt_model *m, pt_data *d)
+{
+    for (int i = 0; m->tissues && i < m->tissues->ntissue; i++)
+        d->tissue_clock[(size_t)i * PT_TISSUE_CLOCK_STRIDE + 5] = -INFINITY;
+}
+
 /* Body b's centre of mass and orientation a fraction frac through the step that started at
  * pose0 (NULL: where it is now). */
 static void pose_at(const pt_model *m, const pt_data *d, int b, const double *pose0, double frac, pt_vec3 *com,
@@ -190,6 +233,10 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
         pt_tled_model tl = runtime_tled(t, d->param);
         size_t n3 = 3 * (size_t)t->node_adr;
         double *clock = d->tissue_clock + (size_t)i * PT_TISSUE_CLOCK_STRIDE;
+        if (follow_stiffening(m, d, t, &tl, clock) != 0) {
+            bad = 1;
+            break;
+        }
         pt_tled_state st = {d->tissue_u + n3, d->tissue_u_prev + n3, d->tissue_f_ext + n3, clock[0], clock[1], 1.0,
                             (long)clock[2], (int)clock[3]};
         /* No rollback copy: pt_step restores its backup of the whole state when this fails. */
@@ -213,5 +260,6 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
         clock[3] = st.warnings;
         arena_release(d, mark);
     }
+    arena_release(d, mark);
     return bad ? -1 : 0;
 }

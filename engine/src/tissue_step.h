@@ -24,4 +24,8 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
  * rolled-back step. */
 void tissue_stop(const pt_model *m, pt_data *d);
 
+/* Makes every tissue estimate its largest frequency again at its next advance: after a rolled-back
+ * step, whose cause may be a tissue stiffened faster than the estimates followed. */
+void tissue_estimate_now(const pt_model *m, pt_data *d);
+
 #endif

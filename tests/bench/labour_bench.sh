@@ -14,6 +14,13 @@
 #   labour.full.step_speedup       the full scene's rate over its rate at a 1 ms step (the levator
 #                                  at 1 ms too), over the same seconds, run after it
 #   labour.full.head_born_s.1ms    when the head is born at that step
+#   labour.fetal_axis_full.rtf     labour-lot-fetal-axis at the full resolution over its first
+#                                  200 s (the head is born at 183 s), where the levator stretches
+#                                  up to 9.6 times and its substep follows its stiffening
+#   labour.fetal_axis_full.head_born_s
+#   labour.fetal_axis_full.wall_to_head_born_s
+#   labour.fetal_axis_full.substeps_per_step  the levator's substeps over the scene's steps
+#   labour.fetal_axis_full.warnings           refused steps (0 expected)
 set -euo pipefail
 build=${PARTUS_BUILD:-$PWD/build}
 root=${PARTUS_ROOT:-$PWD}
@@ -57,4 +64,17 @@ fast, slow = (json.load(open(p))["real_time_factor"] for p in sys.argv[1:3])
 born = [x["time_s"] for x in json.load(open(sys.argv[3]))["events"] if x["event"] == "head born"]
 print("labour.full.step_speedup", fast / slow if slow > 0 else -1)
 print("labour.full.head_born_s.1ms", born[0] if born else -1)
+PY
+sed 's/"resolution": "coarse"/"resolution": "full"/' "$root/assets/scenarios/labour-lot-fetal-axis.json" >"$dir/axis.json"
+PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "$dir/axis.json" --duration 200 --out "$dir/x" >/dev/null
+/usr/bin/python3 - "$dir/x/events.json" "$dir/x/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[2]))
+rtf = s["real_time_factor"]
+born = [x["time_s"] for x in json.load(open(sys.argv[1]))["events"] if x["event"] == "head born"]
+print("labour.fetal_axis_full.rtf", rtf)
+print("labour.fetal_axis_full.head_born_s", born[0] if born else -1)
+print("labour.fetal_axis_full.wall_to_head_born_s", born[0] / rtf if born and rtf > 0 else -1)
+print("labour.fetal_axis_full.substeps_per_step", s["tissues"][0]["substeps"] / s["steps"])
+print("labour.fetal_axis_full.warnings", s["warnings"])
 PY

@@ -1,7 +1,8 @@
 /* TLED throughput on cube meshes of ~5k, 20k and 80k tetrahedra with 1 and 2 threads, the
  * kernel's arithmetic and memory traffic per element, the fraction of peak reached, the
- * implicit static solve of the 20k cube, and the cost of the average nodal pressure element
- * against the linear one on the 20k cube (measured alternately in this run). Prints
+ * implicit static solve of the 20k cube, the cost of the average nodal pressure element
+ * against the linear one on the 20k cube (measured alternately in this run), and the cost of a
+ * largest-frequency estimate in substeps of that cube. Prints
  * "dotted.key value" lines. */
 #include "partus/tled.h"
 
@@ -80,6 +81,32 @@ static rate throughput(const pt_tled_model *m, int threads)
     return best;
 }
 
+/* The CPU time of one largest-frequency estimate as the scenes make it (8 Lanczos steps) over
+ * that of one substep, on one thread, the two alternating; the best of each. */
+static double estimate_cost(const pt_tled_model *m)
+{
+    omp_set_num_threads(1);
+    pt_tled_state s;
+    pt_tled_scratch w;
+    pt_tled_state_init(m, &s);
+    pt_tled_scratch_init(m, &w, &s);
+    double *work = malloc(sizeof(double) * 15 * m->nnode), best_step = INFINITY, best_estimate = INFINITY;
+    for (int k = 0; k < 20; k++) pt_tled_advance(m, &s, &w, m->dt_stable);
+    for (int rep = 0; rep < 9; rep++) {
+        double c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+        for (int k = 0; k < 50; k++) pt_tled_advance(m, &s, &w, m->dt_stable);
+        double c1 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+        for (int k = 0; k < 5; k++) pt_tled_max_frequency(m, s.u, w.fe, work, 8);
+        double c2 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+        best_step = fmin(best_step, (c1 - c0) / 50);
+        best_estimate = fmin(best_estimate, (c2 - c1) / 5);
+    }
+    free(work);
+    pt_tled_scratch_free(&w);
+    pt_tled_state_free(&s);
+    return best_estimate / best_step;
+}
+
 /* Peak double-precision rate of one core: clock x vector lanes x 2 FMA pipes x 2 flops. The
  * clock is the "cpu MHz" of /proc/cpuinfo; lanes are 8 with AVX-512, 4 with AVX2, else 2. */
 static double peak_flops_one_core(void)
@@ -135,6 +162,7 @@ int main(int argc, char **argv)
             printf("tled.anp_cost_ratio %.3f\n", lin_rate / anp_rate);
             pt_tled_model_free(&anp);
             pt_tetmesh_free(&mesh_anp);
+            printf("tled.frequency_estimate_substeps.20k %.2f\n", estimate_cost(&m));
             omp_set_num_threads(saved);
             char err[256];
             double t0 = now();

@@ -706,6 +706,167 @@ static void implicit_steps_settle_on_static(void)
     pt_tetmesh_free(&mesh);
 }
 
+/* A bar fixed at x = 0 with its end x = 1 held at x = stretch (rollers across), brought to
+ * equilibrium by the implicit static solver: a state stiffer than the rest. */
+static void stretched_bar(pt_tetmesh *mesh, pt_tled_model *m, pt_tled_state *s, double stretch)
+{
+    *mesh = box(4, 2, 2, PTT_SPLIT5);
+    pt_tled_dirichlet *d = malloc(sizeof *d * mesh->nnode);
+    int nd = 0;
+    for (int n = 0; n < mesh->nnode; n++) {
+        double x = mesh->node[3 * n];
+        if (x == 0 || x == 1) d[nd++] = (pt_tled_dirichlet){n, x == 0 ? 7 : 1, {x * (stretch - 1), 0, 0}};
+    }
+    pt_tled_def def = pt_tled_default_def();
+    def.dirichlet = d, def.ndirichlet = nd;
+    char err[256];
+    CHECK_MSG(pt_tled_compile(mesh, &def, m, err, sizeof err) == 0, "%s", err);
+    free(d);
+    CHECK(pt_tled_state_init(m, s) == 0);
+    pt_implicit *im = pt_implicit_create(m, err, sizeof err);
+    CHECK_MSG(im != NULL, "%s", err);
+    CHECK_MSG(pt_implicit_static(m, im, s, NULL, NULL, err, sizeof err) == 0, "%s", err);
+    pt_implicit_free(im);
+}
+
+/* The largest eigenvalue of M^-1/2 K M^-1/2 over the free components, K assembled from the
+ * element tangents, by cyclic Jacobi rotations: a second method for pt_tled_max_frequency. */
+static double assembled_max_frequency(const pt_tled_model *m, const double *u)
+{
+    int n = 0, *dof = malloc(sizeof(int) * 3 * m->nnode), *at = malloc(sizeof(int) * 3 * m->nnode);
+    for (int i = 0; i < 3 * m->nnode; i++) {
+        at[i] = (m->dmask[i / 3] >> (i % 3)) & 1u ? -1 : n;
+        if (at[i] >= 0) dof[n++] = i;
+    }
+    double *A = calloc((size_t)n * n, sizeof *A), K[144];
+    for (int e = 0; e < m->nelem; e++) {
+        CHECK(pt_tled_element_tangent(m, e, u, K) == 0);
+        for (int p = 0; p < 12; p++)
+            for (int q = 0; q < 12; q++) {
+                int gp = at[3 * m->elem[(p / 3) * m->nelem + e] + p % 3];
+                int gq = at[3 * m->elem[(q / 3) * m->nelem + e] + q % 3];
+                if (gp >= 0 && gq >= 0) A[(size_t)gp * n + gq] += K[12 * p + q];
+            }
+    }
+    for (int p = 0; p < n; p++)
+        for (int q = 0; q < n; q++) A[(size_t)p * n + q] *= sqrt(m->inv_mass[dof[p] / 3] * m->inv_mass[dof[q] / 3]);
+    for (int sweep = 0; sweep < 30; sweep++) {
+        double off = 0;
+        for (int p = 0; p < n; p++)
+            for (int q = p + 1; q < n; q++) off += A[(size_t)p * n + q] * A[(size_t)p * n + q];
+        if (off < 1e-26 * A[0] * A[0]) break;
+        for (int p = 0; p < n; p++)
+            for (int q = p + 1; q < n; q++) {
+                double apq = A[(size_t)p * n + q];
+                if (apq == 0) continue;
+                double theta = (A[(size_t)q * n + q] - A[(size_t)p * n + p]) / (2 * apq);
+                double t = (theta >= 0 ? 1 : -1) / (fabs(theta) + sqrt(theta * theta + 1)), c = 1 / sqrt(t * t + 1),
+                       sn = t * c;
+                for (int k = 0; k < n; k++) {
+                    double akp = A[(size_t)k * n + p], akq = A[(size_t)k * n + q];
+                    A[(size_t)k * n + p] = c * akp - sn * akq, A[(size_t)k * n + q] = sn * akp + c * akq;
+                }
+                for (int k = 0; k < n; k++) {
+                    double apk = A[(size_t)p * n + k], aqk = A[(size_t)q * n + k];
+                    A[(size_t)p * n + k] = c * apk - sn * aqk, A[(size_t)q * n + k] = sn * apk + c * aqk;
+                }
+            }
+    }
+    double lam = 0;
+    for (int p = 0; p < n; p++) lam = fmax(lam, A[(size_t)p * n + p]);
+    free(A);
+    free(dof);
+    free(at);
+    return sqrt(lam);
+}
+
+/* Free vibration about the state s (a copy is stepped): the largest displacement from s after
+ * nsub substeps of h, over the start's. */
+static double vibration_growth_about(const pt_tled_model *m0, const pt_tled_state *s, double h, int nsub)
+{
+    pt_tled_model m = *m0;
+    m.dt_stable = h;
+    pt_tled_state v;
+    pt_tled_scratch w;
+    CHECK(pt_tled_state_init(&m, &v) == 0);
+    v.load_scale = s->load_scale;
+    double d0 = 0, dmax = 0;
+    for (int n = 0; n < m.nnode; n++) {
+        const double *x = m.x0 + 3 * n;
+        for (int i = 0; i < 3; i++) {
+            double p = (m.dmask[n] >> i) & 1u ? 0 : 1e-6 * sin(3.0 * x[0] + 1.0 + i) * cos(5.0 * x[1] + 7.0 * x[2]);
+            v.u[3 * n + i] = v.u_prev[3 * n + i] = s->u[3 * n + i] + p;
+            d0 = fmax(d0, fabs(p));
+        }
+    }
+    CHECK(pt_tled_scratch_init(&m, &w, &v) == 0);
+    for (int k = 0; k < nsub && isfinite(dmax); k++) {
+        if (pt_tled_advance(&m, &v, &w, h) != 0) dmax = INFINITY;
+        for (int i = 0; i < 3 * m.nnode && isfinite(dmax); i++) dmax = fmax(dmax, fabs(v.u[i] - s->u[i]));
+        if (dmax > 1e6 * d0) dmax = INFINITY;
+    }
+    pt_tled_scratch_free(&w);
+    pt_tled_state_free(&v);
+    return dmax / d0;
+}
+
+/* pt_tled_max_frequency at rest and with the bar stretched threefold, against the assembled
+ * tangent's eigenvalue (Jacobi) and against the dynamics: undamped free vibration about each
+ * state stays bounded at 0.98 of 2 / omega and grows without bound at 1.05 of it. The stretched
+ * bar is stiffer: its stable substep is below the one compiled at rest, which therefore blows up. */
+static void max_frequency_is_the_stability_limit(void)
+{
+    pt_tetmesh mesh;
+    pt_tled_model m;
+    pt_tled_state s;
+    stretched_bar(&mesh, &m, &s, 3.0);
+    double *fe = malloc(sizeof(double) * 12 * m.nelem), *work = malloc(sizeof(double) * 15 * m.nnode);
+    pt_tled_state rest;
+    CHECK(pt_tled_state_init(&m, &rest) == 0);
+    /* The rest state has the end at x = 1 held at its prescribed place: load_scale 0. */
+    rest.load_scale = 0;
+    double omega[2];
+    const pt_tled_state *states[2] = {&rest, &s};
+    for (int k = 0; k < 2; k++) {
+        double exact = assembled_max_frequency(&m, states[k]->u);
+        double lanczos = pt_tled_max_frequency(&m, states[k]->u, fe, work, 40);
+        double few = pt_tled_max_frequency(&m, states[k]->u, fe, work, 8);
+        printf("%s: largest frequency %.6g rad/s (Jacobi), %.6g (40 Lanczos steps), %.6g (8)\n",
+               k ? "stretched threefold" : "at rest", exact, lanczos, few);
+        CHECK_REL(lanczos, exact, 1e-5);
+        CHECK(few <= exact * (1 + 1e-6) && few >= 0.9 * exact);
+        omega[k] = lanczos;
+    }
+    CHECK(omega[1] > 1.2 * omega[0]);
+    CHECK(2.0 / omega[1] < m.dt_bound);
+    for (int k = 0; k < 2; k++) {
+        double h = 2.0 / omega[k];
+        double below = vibration_growth_about(&m, states[k], 0.98 * h, 4000);
+        double above = vibration_growth_about(&m, states[k], 1.05 * h, 4000);
+        printf("%s: free vibration at 0.98 of 2/omega %.2f times the start, at 1.05 %g\n",
+               k ? "stretched threefold" : "at rest", below, above);
+        CHECK(below < 10);
+        CHECK(!isfinite(above));
+    }
+    CHECK(!isfinite(vibration_growth_about(&m, &s, m.dt_bound, 4000)));
+    /* Fixed-order sums: the same estimate on any number of threads. */
+    pt_tled_model mp = m;
+    mp.parallel_min_elems = 0;
+    int threads = omp_get_max_threads();
+    omp_set_num_threads(2);
+    double two = pt_tled_max_frequency(&mp, s.u, fe, work, 8);
+    omp_set_num_threads(1);
+    double one = pt_tled_max_frequency(&mp, s.u, fe, work, 8);
+    omp_set_num_threads(threads);
+    CHECK(one == two);
+    free(fe);
+    free(work);
+    pt_tled_state_free(&rest);
+    pt_tled_state_free(&s);
+    pt_tled_model_free(&m);
+    pt_tetmesh_free(&mesh);
+}
+
 /* A scenario's tissue entry: a box fixed below a plane builds into a model; bad entries name
  * their JSON paths, all at once. */
 static void scenario_tissue(void)
@@ -762,4 +923,4 @@ CHECK_MAIN("tled", CASE(compile_precomputes), CASE(rejects_bad_input), CASE(rigi
            CASE(forces_are_the_energy_gradient_through_inversion),
            CASE(a_crushed_block_recovers), CASE(a_non_finite_value_rolls_back), CASE(a_runaway_rolls_back), CASE(mass_scaling_reports_factor),
            CASE(selective_mass_scaling_adds_mass_where_needed), CASE(boundary_conditions),
-           CASE(implicit_steps_settle_on_static), CASE(scenario_tissue))
+           CASE(implicit_steps_settle_on_static), CASE(max_frequency_is_the_stability_limit), CASE(scenario_tissue))

@@ -201,6 +201,67 @@ static void an_inverting_step_is_rolled_back(void)
     pt_model_free(m);
 }
 
+/* A 30 kg ball sinking slowly (20 kN s/m of damping) into the block, which is compiled at the
+ * edge of its stable substep at rest (safety 1): the block under the ball stiffens past that
+ * substep, which alone blows up within the first seconds (a run of this scene before the
+ * substep followed the stiffening counted 1481 refused steps and a stretch of 14). Stepped at
+ * 1 ms the ball sinks as it does at 0.25 ms, where the rest substep keeps its room: the same
+ * height to 0.2 mm (of 19 mm) each second, the same largest stretch to 2%, no step refused. The
+ * estimate at the end shows that the compiled substep could not have held this state. */
+static char *heavy_ball(double dt)
+{
+    static char buf[2048];
+    snprintf(buf, sizeof buf,
+             "{\"name\": \"heavy ball\", \"time_step_s\": %g, \"gravity\": true,"
+             " \"bodies\": [{\"name\": \"ball\", \"mass_kg\": 30, \"linear_damping_ns_per_m\": 20000,"
+             "  \"position_m\": [0, 0.0701, 0], \"shape\": {\"type\": \"sphere\", \"size_m\": [0.03, 0, 0]}}],"
+             " \"tissues\": [{\"name\": \"block\", \"box\": {\"lo_m\": [-0.06, 0, -0.06], \"hi_m\": [0.06, 0.04, 0.06],"
+             "  \"cells\": [12, 4, 12]}, \"damping_per_s\": 60, \"target_dt_s\": 0.001, \"safety\": 1, \"friction\": 0,"
+             "  \"fix_plane\": {\"normal\": [0, 1, 0], \"offset_m\": 0}}]}",
+             dt);
+    return buf;
+}
+
+static void a_stiffening_block_keeps_a_stable_substep(void)
+{
+    pt_model *m[2] = {scene_compile(heavy_ball(1e-3)), scene_compile(heavy_ball(2.5e-4))};
+    if (!m[0] || !m[1]) return;
+    pt_data *d[2] = {pt_data_create(m[0]), pt_data_create(m[1])};
+    double stretch[2] = {0, 0};
+    for (int second = 1; second <= 4; second++) {
+        for (int k = 0; k < 2; k++) {
+            long n = (long)(1.0 / m[k]->dt + 0.5);
+            for (long i = 0; i < n; i++) {
+                pt_step(m[k], d[k]);
+                pt_tissue_strain st;
+                CHECK_EQ_INT(pt_tissue_strain_get(m[k], d[k], 0, &st), PT_OK);
+                stretch[k] = fmax(stretch[k], st.max_stretch);
+            }
+        }
+        printf("%d s: ball at %.3f mm (%.3f mm at 0.25 ms)\n", second, 1000 * d[0]->body_pos[1], 1000 * d[1]->body_pos[1]);
+        CHECK_NEAR(d[0]->body_pos[1], d[1]->body_pos[1], 2e-4);
+    }
+    pt_tissue_info info;
+    pt_tissue_status st;
+    CHECK_EQ_INT(pt_tissue_get(m[0], 0, &info), PT_OK);
+    CHECK_EQ_INT(pt_tissue_status_get(m[0], d[0], 0, &st), PT_OK);
+    printf("largest stretch %.3f (%.3f at 0.25 ms); %ld substeps in %ld steps, the last %.0f us; largest frequency "
+           "%.0f rad/s, so the compiled substep %.0f us is %.2f of 2/omega\n",
+           stretch[0], stretch[1], st.substeps, (long)d[0]->nstep, 1e6 * st.substep, st.max_frequency,
+           1e6 * info.dt_substep, info.dt_substep * st.max_frequency / 2);
+    CHECK(0.07 - d[0]->body_pos[1] > 0.015);
+    CHECK_REL(stretch[0], stretch[1], 0.02);
+    CHECK_EQ_INT(d[0]->warnings, 0);
+    CHECK_EQ_INT(d[1]->warnings, 0);
+    CHECK(st.substeps > d[0]->nstep);
+    CHECK(info.dt_substep * st.max_frequency > 2.0);
+    CHECK(st.substep * st.max_frequency <= 1.8 + 1e-12);
+    for (int k = 0; k < 2; k++) {
+        pt_data_free(d[k]);
+        pt_model_free(m[k]);
+    }
+}
+
 /* A non-finite tissue force fails the tissue's advance inside pt_step. The TLED keeps no copy
  * of its own there: pt_step's backup of the whole state puts the tissue back where the step
  * found it, at rest, and counts the step. With the force gone the next step passes. */
@@ -277,4 +338,4 @@ static void a_block_left_inverted_recovers(void)
 CHECK_MAIN("tissue_scene", CASE(rests_on_the_tissue_like_the_second_method), CASE(mass_scaling_keeps_the_rest),
            CASE(threads_snapshot_and_runtime_material), CASE(an_inverting_step_is_rolled_back),
            CASE(a_failed_tissue_advance_is_restored_by_the_step),
-           CASE(a_block_left_inverted_recovers))
+           CASE(a_block_left_inverted_recovers), CASE(a_stiffening_block_keeps_a_stable_substep))

@@ -38,6 +38,9 @@ typedef struct {
     double contact_mass;    /* kg of nodal mass in contact */
     long substeps;
     int rollbacks;
+    double substep;         /* s, the last step's TLED substep */
+    double max_frequency;   /* rad/s, the largest natural frequency last estimated, which the
+                             * substep keeps within 0.9 of 2 / max_frequency */
 } pt_tissue_status;
 int pt_tissue_status_get(const pt_model *m, const pt_data *d, int i, pt_tissue_status *out);
 

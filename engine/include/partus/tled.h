@@ -190,6 +190,15 @@ int pt_tled_advance(const pt_tled_model *m, pt_tled_state *s, pt_tled_scratch *w
  * J <= min_jacobian (or non-finite). OpenMP over elements, fixed-order gather. */
 int pt_tled_internal_forces(const pt_tled_model *m, const double *u, double *fe, double *f_int);
 
+/* The largest natural frequency (rad/s) of the free nodes about displacements u: the square
+ * root of the largest eigenvalue of M^-1 K(u), K the tangent of the internal forces, by `steps`
+ * Lanczos steps on M^-1/2 K M^-1/2 from a fixed start, each product a forward difference of
+ * pt_tled_internal_forces. The estimate approaches the eigenvalue from below; a stiffening mode
+ * confined to a few stretched elements stands clear of the rest of the spectrum and is found in a
+ * few steps. The same in any thread count (the vector sums are in a fixed order). fe: 12 nelem
+ * doubles; work: 15 nnode doubles. Returns -1 when a force is not finite. No allocation. */
+double pt_tled_max_frequency(const pt_tled_model *m, const double *u, double *fe, double *work, int steps);
+
 /* Kinetic energy from the half-step velocity (u - u_prev)/h and strain energy at u, J (of the
  * model's element formulation; below J = 0.2 its J^-2/3 continues along its tangent line). */
 void pt_tled_energy(const pt_tled_model *m, const pt_tled_state *s, double *kinetic, double *strain);
