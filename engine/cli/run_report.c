@@ -35,9 +35,11 @@ static json_t *tissue_report(const pt_model *m, const pt_data *d, int i)
     pt_tissue_get(m, i, &ti);
     pt_tissue_status_get(m, d, i, &st);
     pt_tissue_strain_get(m, d, i, &sn);
-    return json_pack("{s:s, s:i, s:i, s:o, s:o, s:I, s:i, s:o, s:i}", "name", ti.name, "nodes", ti.nnode,
+    /* stable_substep_s is compiled at rest; last_substep_s follows the tissue's stiffening. */
+    return json_pack("{s:s, s:i, s:i, s:o, s:o, s:o, s:o, s:I, s:i, s:o, s:i}", "name", ti.name, "nodes", ti.nnode,
                      "elements", ti.nelem, "mass_scale", number(ti.mass_scale, 6), "stable_substep_s",
-                     number(ti.dt_substep, 9), "substeps", (json_int_t)st.substeps, "rollbacks", st.rollbacks,
+                     number(ti.dt_substep, 9), "last_substep_s", number(st.substep, 9), "largest_frequency_rad_s",
+                     number(st.max_frequency, 6), "substeps", (json_int_t)st.substeps, "rollbacks", st.rollbacks,
                      "max_stretch", number(sn.max_stretch, 6), "inverted_elements", sn.inverted);
 }
 

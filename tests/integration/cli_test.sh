@@ -76,7 +76,9 @@ rows = list(csv.DictReader(open('$tmp/tissue/metrics.csv')))
 last = rows[-1]
 ok = (t['name'] == 'block' and t['elements'] == 8 * 3 * 8 * 5 and t['mass_scale'] > 1 and t['rollbacks'] == 0
       and 1.0 < t['max_stretch'] < 1.5 and abs(float(last['block_force_n']) - 9.81) < 0.2
-      and t['inverted_elements'] == 0 and last['block_inverted_elements'] == '0')
+      and t['inverted_elements'] == 0 and last['block_inverted_elements'] == '0'
+      and 0 < t['last_substep_s'] <= t['stable_substep_s']
+      and 0 < t['largest_frequency_rad_s'] * t['last_substep_s'] <= 1.8 + 1e-9)
 sys.exit(0 if ok else 1)"; then
   pass run_reports_tissues; else fail run_reports_tissues "rc=$rc $out $(cat "$tmp/tissue/summary.json" 2>/dev/null)"; fi
 

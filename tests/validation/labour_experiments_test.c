@@ -213,6 +213,27 @@ static void the_trunk_forward_of_the_head_turns_the_occiput_anterior_either_way(
     CHECK(axial_turn < 10 && pt_event_time(axial, c, PT_EV_INTERNAL_ROTATION) < 0);
     CHECK(a->warnings + b->warnings + c->warnings == 0);
     trunk_rests_on_the_symphysis(lot, a);
+    /* Run on, the LOT head is born occiput anterior (303 s) and the trunk follows (322 s), with
+     * no step refused: the levator stretched five to six times by the right ischial spine from
+     * 270 s stiffens past its compiled substep, which the step follows. */
+    double born_rotation = NAN;
+    for (long i = n; i < (long)(325 / lot->dt + 0.5); i++) {
+        pt_step(lot, a);
+        if (isnan(born_rotation) && pt_event_time(lot, a, PT_EV_HEAD_BORN) > 0) {
+            pt_labour_metrics_of(lot, a, &ma);
+            born_rotation = ma.rotation_deg;
+        }
+    }
+    pt_tissue_status floor;
+    CHECK_EQ_INT(pt_tissue_status_get(lot, a, 0, &floor), PT_OK);
+    printf("run on to 325 s: head born at %.1f s at %.1f deg, trunk delivered at %.1f s, %ld refused steps, %ld "
+           "levator substeps in %ld steps\n",
+           pt_event_time(lot, a, PT_EV_HEAD_BORN), born_rotation, pt_event_time(lot, a, PT_EV_EXPULSION),
+           (long)a->warnings, floor.substeps, (long)a->nstep);
+    CHECK(pt_event_time(lot, a, PT_EV_HEAD_BORN) > 240);
+    CHECK(fabs(born_rotation - 90) < 15);
+    CHECK(pt_event_time(lot, a, PT_EV_EXPULSION) > pt_event_time(lot, a, PT_EV_HEAD_BORN));
+    CHECK_EQ_INT(a->warnings, 0);
     pt_data_free(a);
     pt_data_free(b);
     pt_data_free(c);
