@@ -90,7 +90,7 @@ static int follow_stiffening(const pt_model *m, pt_data *d, const pt_tissue *t, 
 void tissue_estimate_now(const pt_model *m, pt_data *d)
 {
     for (int i = 0; m->tissues && i < m->tissues->ntissue; i++)
-        d->tissue_clock[(size_t)i * PT_TISSUE_CLOCK_STRIDE + 5] = -INFINITY;
+        d->tissue_clock[(size_t)i * PT_TISSUE_CLOCK_STRIDE + 5] = d->tissue_clock[(size_t)i * PT_TISSUE_CLOCK_STRIDE + 1];
 }
 
 /* Body b's centre of mass and orientation a fraction frac through the step that started at
