@@ -50,6 +50,13 @@ static pt_tled_model runtime_tled(const pt_tissue *t, const double *param)
     return tl;
 }
 
+/* Equal substeps of the step dt, none longer than stable (pt_tled_advance's own rule). */
+static int substep_count(double dt, double stable)
+{
+    double ratio = dt / stable;
+    return ratio > 1 ? (int)ceil(ratio * (1.0 - 1e-12)) : 1;
+}
+
 /* The compiled substep bounds the frequencies of the mesh at rest. A tissue stretched several
  * times over (the levator by the ischial spine, late in the second stage) stiffens past it and
  * the central difference step grows without bound. So the tissue's largest frequency is
@@ -79,8 +86,7 @@ static int follow_stiffening(const pt_model *m, pt_data *d, const pt_tissue *t, 
     double omega = clock[4] * sqrt(modulus);
     if (omega > 0) tl->dt_stable = fmin(compiled, FREQUENCY_SAFETY * 2.0 / omega);
     if (due) {
-        double ratio = m->dt / tl->dt_stable;
-        double h = m->dt / (ratio > 1 ? ceil(ratio * (1.0 - 1e-12)) : 1.0);
+        double h = m->dt / substep_count(m->dt, tl->dt_stable);
         double room = 1.0 - omega * h / (2.0 * FREQUENCY_SAFETY);
         clock[5] = clock[1] + FREQUENCY_EVERY_S * fmin(1.0, fmax(0.1, room / 0.2));
     }
@@ -241,8 +247,7 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
                             (long)clock[2], (int)clock[3]};
         /* No rollback copy: pt_step restores its backup of the whole state when this fails. */
         pt_tled_scratch w = {.fe = d->tissue_fe + 12 * (size_t)t->elem_adr, .p_node = d->tissue_p_node + t->node_adr};
-        double ratio = m->dt / tl.dt_stable;
-        int nsub = ratio > 1 ? (int)ceil(ratio * (1.0 - 1e-12)) : 1;
+        int nsub = substep_count(m->dt, tl.dt_stable);
         double hs = m->dt / nsub;
         memset(&d->tissue_contact[(size_t)t->contact_adr * PT_TISSUE_CONTACT_STRIDE], 0,
                sizeof(double) * PT_TISSUE_CONTACT_STRIDE * (size_t)t->nbody);

@@ -529,32 +529,45 @@ static void mass_scaling_reports_factor(void)
     pt_tetmesh_free(&mesh);
 }
 
-/* Free vibration of m from a small smooth displacement, undamped, for nsub substeps of h:
- * the largest displacement over the run relative to the starting one (inf when it blew up). */
-static double vibration_growth(pt_tled_model *m, double h, int nsub)
+/* Undamped free vibration about the state s (a copy is stepped from a small smooth displacement
+ * off it, one substep of h at a time whatever m's stable substep): the largest displacement from s
+ * over nsub substeps, over the starting one (inf when it blew up). */
+static double vibration_growth_about(const pt_tled_model *m0, const pt_tled_state *s, double h, int nsub)
 {
-    pt_tled_state s;
+    pt_tled_model m = *m0;
+    m.dt_stable = h;
+    pt_tled_state v;
     pt_tled_scratch w;
-    CHECK(pt_tled_state_init(m, &s) == 0);
-    CHECK(pt_tled_scratch_init(m, &w, &s) == 0);
-    double u0 = 0, umax = 0;
-    for (int n = 0; n < m->nnode; n++) {
-        const double *x = m->x0 + 3 * n;
-        s.u[3 * n + 1] = s.u_prev[3 * n + 1] = 1e-4 * sin(3.0 * x[0] + 1.0) * cos(5.0 * x[1] + 7.0 * x[2]);
-        u0 = fmax(u0, fabs(s.u[3 * n + 1]));
+    CHECK(pt_tled_state_init(&m, &v) == 0);
+    v.load_scale = s->load_scale;
+    double d0 = 0, dmax = 0;
+    for (int n = 0; n < m.nnode; n++) {
+        const double *x = m.x0 + 3 * n;
+        for (int i = 0; i < 3; i++) {
+            double p = (m.dmask[n] >> i) & 1u ? 0 : 1e-6 * sin(3.0 * x[0] + 1.0 + i) * cos(5.0 * x[1] + 7.0 * x[2]);
+            v.u[3 * n + i] = v.u_prev[3 * n + i] = s->u[3 * n + i] + p;
+            d0 = fmax(d0, fabs(p));
+        }
     }
-    /* Stepped one substep at a time at h, whatever m->dt_stable says. */
-    const double stable = m->dt_stable;
-    m->dt_stable = h;
-    for (int k = 0; k < nsub && isfinite(umax); k++) {
-        if (pt_tled_advance(m, &s, &w, h) != 0) umax = INFINITY;
-        for (int i = 0; i < 3 * m->nnode && isfinite(umax); i++) umax = fmax(umax, fabs(s.u[i]));
-        if (umax > 1e6 * u0) umax = INFINITY;
+    CHECK(pt_tled_scratch_init(&m, &w, &v) == 0);
+    for (int k = 0; k < nsub && isfinite(dmax); k++) {
+        if (pt_tled_advance(&m, &v, &w, h) != 0) dmax = INFINITY;
+        for (int i = 0; i < 3 * m.nnode && isfinite(dmax); i++) dmax = fmax(dmax, fabs(v.u[i] - s->u[i]));
+        if (dmax > 1e6 * d0) dmax = INFINITY;
     }
-    m->dt_stable = stable;
     pt_tled_scratch_free(&w);
-    pt_tled_state_free(&s);
-    return umax / u0;
+    pt_tled_state_free(&v);
+    return dmax / d0;
+}
+
+/* The same about the rest state. */
+static double vibration_growth(const pt_tled_model *m, double h, int nsub)
+{
+    pt_tled_state rest;
+    CHECK(pt_tled_state_init(m, &rest) == 0);
+    double g = vibration_growth_about(m, &rest, h, nsub);
+    pt_tled_state_free(&rest);
+    return g;
 }
 
 /* A box whose last layer of cells is squeezed to a fifth of its width: its elements alone set
@@ -778,36 +791,6 @@ static double assembled_max_frequency(const pt_tled_model *m, const double *u)
     free(dof);
     free(at);
     return sqrt(lam);
-}
-
-/* Free vibration about the state s (a copy is stepped): the largest displacement from s after
- * nsub substeps of h, over the start's. */
-static double vibration_growth_about(const pt_tled_model *m0, const pt_tled_state *s, double h, int nsub)
-{
-    pt_tled_model m = *m0;
-    m.dt_stable = h;
-    pt_tled_state v;
-    pt_tled_scratch w;
-    CHECK(pt_tled_state_init(&m, &v) == 0);
-    v.load_scale = s->load_scale;
-    double d0 = 0, dmax = 0;
-    for (int n = 0; n < m.nnode; n++) {
-        const double *x = m.x0 + 3 * n;
-        for (int i = 0; i < 3; i++) {
-            double p = (m.dmask[n] >> i) & 1u ? 0 : 1e-6 * sin(3.0 * x[0] + 1.0 + i) * cos(5.0 * x[1] + 7.0 * x[2]);
-            v.u[3 * n + i] = v.u_prev[3 * n + i] = s->u[3 * n + i] + p;
-            d0 = fmax(d0, fabs(p));
-        }
-    }
-    CHECK(pt_tled_scratch_init(&m, &w, &v) == 0);
-    for (int k = 0; k < nsub && isfinite(dmax); k++) {
-        if (pt_tled_advance(&m, &v, &w, h) != 0) dmax = INFINITY;
-        for (int i = 0; i < 3 * m.nnode && isfinite(dmax); i++) dmax = fmax(dmax, fabs(v.u[i] - s->u[i]));
-        if (dmax > 1e6 * d0) dmax = INFINITY;
-    }
-    pt_tled_scratch_free(&w);
-    pt_tled_state_free(&v);
-    return dmax / d0;
 }
 
 /* pt_tled_max_frequency at rest and with the bar stretched threefold, against the assembled
