@@ -162,6 +162,23 @@ static int turned_towards_oa(double rot0, double rot)
     return from - now >= 45.0 || (from > 15.0 && now <= 15.0);
 }
 
+/* The neck's twist, head on trunk, deg (both pivots of NM04). */
+static double neck_twist(const pt_model *m, const pt_data *d)
+{
+    double a = m->neck_bushing >= 0 ? d->bushing_angle[3 * m->neck_bushing + 1] : 0.0;
+    if (m->neck_bushing_lower >= 0) a += d->bushing_angle[3 * m->neck_bushing_lower + 1];
+    return a / PT_DEG;
+}
+
+/* How far the shoulders' line (the trunk's x axis) lies from the pelvis's front-to-back axis in
+ * the transverse plane, deg in [0, 90]. */
+static double shoulders_off_ap(const pt_model *m, const pt_data *d)
+{
+    pt_vec3 s = ptu_q_rotate(ptu_q_load(&d->body_quat[4 * m->trunk_body]), ptu_v3(1, 0, 0));
+    double a = fabs(atan2(s.x, s.z)) / PT_DEG;
+    return a > 90 ? 180 - a : a;
+}
+
 void labour_update(const pt_model *m, pt_data *d)
 {
     if (!m->has_labour) return;
@@ -196,14 +213,17 @@ void labour_update(const pt_model *m, pt_data *d)
         happen(d, PT_EV_HEAD_BORN);
         tr[TR_ROT_BORN] = rot;
         tr[TR_TRUNK_Y_BORN] = tc[1];
+        tr[TR_TWIST_BORN] = neck_twist(m, d);
     }
-    /* Restitution undoes the twist that internal rotation put into the neck, and external
-     * rotation carries it on with the shoulders: a head born without internal rotation has
-     * neither, however it turns once out. */
+    /* After an internal rotation (1.2.5): restitution turns the born head back into line with
+     * its shoulders, undoing 15 degrees of the twist the rotation put into the neck; external
+     * rotation turns the shoulders into the outlet's front-to-back diameter (within 20 degrees
+     * of it), and the head 15 degrees on with them. A head born with no twist in its neck has
+     * nothing to restitute, and one that turns on with shoulders that stay across the pelvis is
+     * not turning externally. */
     if (has(d, PT_EV_HEAD_BORN) && has(d, PT_EV_INTERNAL_ROTATION)) {
-        double turned = fabs(rot - tr[TR_ROT_BORN]);
-        if (turned >= 15) happen(d, PT_EV_RESTITUTION);
-        if (turned >= 45) happen(d, PT_EV_EXTERNAL_ROTATION);
+        if (fabs(tr[TR_TWIST_BORN]) - fabs(neck_twist(m, d)) >= 15) happen(d, PT_EV_RESTITUTION);
+        if (shoulders_off_ap(m, d) <= 20 && fabs(rot - tr[TR_ROT_BORN]) >= 15) happen(d, PT_EV_EXTERNAL_ROTATION);
     }
     /* delivered: the trunk past the outlet after the head. A trunk whose centre was past it
      * already when the head was born went round the outside of the pelvis (behind the sacrum,

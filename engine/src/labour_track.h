@@ -13,6 +13,7 @@ enum {
     TR_PROGRESS_Y,      /* m, and where it was */
     TR_ROT_BORN,        /* deg, rotation when the head was born */
     TR_TRUNK_Y_BORN,    /* m, trunk centre y when the head was born */
+    TR_TWIST_BORN,      /* deg, the neck's twist when the head was born */
     TR_ARREST,          /* enum ptt_arrest */
     PT_LABOUR_NTRACK
 };

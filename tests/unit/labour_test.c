@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 /* Head and trunk held (kinematic) so that a test moves them; NM03 neck between them. */
 static const char *kinematic_json =
@@ -134,24 +135,26 @@ static void fetal_positions_set_the_initial_rotation(void)
     pt_model_free(m);
 }
 
-/* Moves head and trunk rigidly together (head origin to y, rotated by rot about the pelvis y
- * axis from the start, flexed by flex about the head's own x axis at its origin). */
+/* Moves head and trunk together (head origin to y, rotated by rot about the pelvis y axis from
+ * the start, flexed by flex about the head's own x axis at its origin); the trunk's rotation lags
+ * the head's by lag, which twists the neck. */
 static void pose(const pt_model *m, pt_data *d, const pt_quat q0h, const pt_quat q0t, pt_vec3 t_off,
-                 double y, double rot_deg, double flex_deg, double trunk_y_extra)
+                 double y, double rot_deg, double flex_deg, double trunk_y_extra, double lag_deg)
 {
     pt_quat r = ptu_q_axis_angle(ptu_v3(0, 1, 0), -rot_deg * PT_DEG);
+    pt_quat rt = ptu_q_axis_angle(ptu_v3(0, 1, 0), -(rot_deg - lag_deg) * PT_DEG);
     int h = m->head_body, t = m->trunk_body;
-    pt_quat qt = ptu_q_mul(r, q0t);
+    pt_quat qt = ptu_q_mul(rt, q0t);
     pt_quat qh = ptu_q_mul(ptu_q_mul(r, q0h), ptu_q_axis_angle(ptu_v3(1, 0, 0), flex_deg * PT_DEG));
     pt_vec3 origin = ptu_v3(0, y, 0);
     ptu_v3_store(&d->body_pos[3 * h], ptu_v3_add(origin, ptu_q_rotate(qh, ptu_v3_load(&m->body_com[3 * h]))));
     ptu_q_store(&d->body_quat[4 * h], qh);
-    ptu_v3_store(&d->body_pos[3 * t], ptu_v3_add(ptu_v3_add(origin, ptu_q_rotate(r, t_off)), ptu_v3(0, trunk_y_extra, 0)));
+    ptu_v3_store(&d->body_pos[3 * t], ptu_v3_add(ptu_v3_add(origin, ptu_q_rotate(rt, t_off)), ptu_v3(0, trunk_y_extra, 0)));
     ptu_q_store(&d->body_quat[4 * t], qt);
 }
 
 typedef struct {
-    double y, rot, flex, trunk_extra;
+    double y, rot, flex, trunk_extra, lag;
 } waypoint;
 
 /* Plays a piecewise-linear script (one waypoint per second) and returns the data. */
@@ -169,7 +172,8 @@ static pt_data *play(const pt_model *m, const waypoint *w, int n, double hold_s)
         double f = s - i;
         const waypoint *a = &w[i], *b = &w[i + 1];
         pose(m, d, q0h, q0t, t_off, a->y + f * (b->y - a->y), a->rot + f * (b->rot - a->rot),
-             a->flex + f * (b->flex - a->flex), a->trunk_extra + f * (b->trunk_extra - a->trunk_extra));
+             a->flex + f * (b->flex - a->flex), a->trunk_extra + f * (b->trunk_extra - a->trunk_extra),
+             a->lag + f * (b->lag - a->lag));
         pt_step(m, d);
     }
     return d;
@@ -179,19 +183,20 @@ static void cardinal_movements_in_order(void)
 {
     pt_model *m = kinematic("LOT", "");
     if (!m) return;
-    /* LOT: descend, flex, rotate to OA (+90), extend below +2, head out, restitute and
-       rotate externally, trunk out */
+    /* LOT: descend, flex, rotate to OA (+90) with the shoulders lagging 45 degrees, extend below
+       +2, head out, restitute (untwist to LOA) and rotate externally (shoulders front-to-back,
+       the occiput back to LOT), trunk out */
     const waypoint w[] = {
-        {0.10, 0, 0, 0},     /* t 0 */
-        {0.06, 0, 0, 0},     /* 1: descending */
-        {0.02, 0, 20, 0},    /* 2: flexed, engaged (centre below the inlet at ~t 2.3) */
-        {-0.02, 60, 25, 0},  /* 3: internal rotation */
-        {-0.05, 90, 25, 0},  /* 4: OA, station +6 */
-        {-0.08, 90, -20, 0}, /* 5: extension */
-        {-0.15, 90, -20, 0}, /* 6: head born (centre below -0.09 - 0.05) */
-        {-0.16, 110, 0, 0},  /* 7: restitution */
-        {-0.17, 150, 0, 0},  /* 8: external rotation */
-        {-0.18, 150, 0, -0.3}, /* 9: trunk out */
+        {0.10, 0, 0, 0, 0},       /* t 0 */
+        {0.06, 0, 0, 0, 0},       /* 1: descending */
+        {0.02, 0, 20, 0, 0},      /* 2: flexed, engaged (centre below the inlet at ~t 2.3) */
+        {-0.02, 60, 25, 0, 30},   /* 3: internal rotation */
+        {-0.05, 90, 25, 0, 45},   /* 4: OA, station +6, shoulders oblique */
+        {-0.08, 90, -20, 0, 45},  /* 5: extension */
+        {-0.15, 90, -20, 0, 45},  /* 6: head born (centre below -0.09 - 0.05) */
+        {-0.16, 45, 0, 0, 0},     /* 7: restitution, back in line with the shoulders */
+        {-0.17, 0, 0, 0, 0},      /* 8: external rotation, the shoulders front-to-back */
+        {-0.18, 0, 0, -0.3, 0},   /* 9: trunk out */
     };
     pt_data *d = play(m, w, 10, 1);
     const int order[] = {PT_EV_DESCENT, PT_EV_FLEXION, PT_EV_ENGAGEMENT, PT_EV_INTERNAL_ROTATION, PT_EV_EXTENSION,
@@ -210,7 +215,7 @@ static void cardinal_movements_in_order(void)
     CHECK(pt_event_time(m, d, PT_EV_ARREST) < 0);
     pt_labour_metrics x;
     pt_labour_metrics_of(m, d, &x);
-    CHECK_NEAR(x.rotation_deg, 150, 1e-6);
+    CHECK_NEAR(x.rotation_deg, 0, 1e-6);
     pt_data_free(d);
     pt_model_free(m);
 }
@@ -226,7 +231,7 @@ static void internal_rotation_is_a_turn_towards_the_symphysis(void)
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         pt_model *m = kinematic(cases[c].position, "");
         if (!m) return;
-        const waypoint w[] = {{0.10, 0, 0, 0}, {0.06, 0, 0, 0}, {0.02, 0, 0, 0}, {-0.02, cases[c].turn, 0, 0}};
+        const waypoint w[] = {{0.10, 0, 0, 0, 0}, {0.06, 0, 0, 0, 0}, {0.02, 0, 0, 0, 0}, {-0.02, cases[c].turn, 0, 0, 0}};
         pt_data *d = play(m, w, 4, 0.5);
         pt_labour_metrics x;
         pt_labour_metrics_of(m, d, &x);
@@ -243,24 +248,37 @@ static void internal_rotation_is_a_turn_towards_the_symphysis(void)
     }
 }
 
-/* A head born occiput transverse, with no internal rotation, that turns 60 degrees once out has
- * no twist to undo: neither restitution nor external rotation. The same turn after an internal
- * rotation is both. */
-static void restitution_follows_an_internal_rotation(void)
+/* Restitution is the born head untwisting on its neck back into line with the shoulders, and
+ * external rotation the shoulders turning front-to-back with the head following (1.2.5). LOT
+ * turned to OA with its shoulders 45 degrees behind:
+ * - the head turned back in line with them restitutes, but its shoulders stay oblique;
+ * - head and shoulders turned together back to LOT (shoulders front-to-back) do both;
+ * - head and shoulders turned on together by 60 degrees do neither (the shoulders go across);
+ * and ROT mirrors the second. A head born with no twist: born transverse without internal
+ * rotation, turned 60 degrees with its trunk, has neither; turned to OA as one with its trunk
+ * and on to ROT with it, the shoulders come front-to-back again: external rotation alone. */
+static void restitution_untwists_and_external_rotation_follows_the_shoulders(void)
 {
-    for (int rotated = 0; rotated < 2; rotated++) {
-        pt_model *m = kinematic("LOT", "");
+    const struct { const char *position; double at_birth, lag, head_after, lag_after; int rotated, restitution, external; } cases[] = {
+        {"LOT", 90, 45, 45, 0, 1, 1, 0},   {"LOT", 90, 45, 0, 0, 1, 1, 1},   {"LOT", 90, 45, 150, 45, 1, 0, 0},
+        {"ROT", -90, -45, 0, 0, 1, 1, 1},  {"LOT", 0, 0, 60, 0, 0, 0, 0},    {"LOT", 90, 0, 180, 0, 1, 0, 1}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        pt_model *m = kinematic(cases[c].position, "");
         if (!m) return;
-        double at_birth = rotated ? 90 : 0;
-        const waypoint w[] = {{0.10, 0, 0, 0},         {0.02, 0, 20, 0},           {-0.05, at_birth, 20, 0},
-                              {-0.15, at_birth, 0, 0}, {-0.16, at_birth + 60, 0, 0}};
+        double b = cases[c].at_birth, lag = cases[c].lag;
+        /* rotations in the script are turns from the start (ROT's is 180, and its turn to OA -90) */
+        const waypoint w[] = {{0.10, 0, 0, 0, 0},      {0.02, 0, 20, 0, 0},
+                              {-0.05, b, 20, 0, lag},  {-0.15, b, 0, 0, lag},
+                              {-0.16, cases[c].head_after, 0, 0, cases[c].lag_after}};
         pt_data *d = play(m, w, 5, 0.5);
         CHECK(pt_event_time(m, d, PT_EV_HEAD_BORN) > 0);
-        CHECK_EQ_INT(pt_event_time(m, d, PT_EV_INTERNAL_ROTATION) >= 0, rotated);
-        CHECK_MSG((pt_event_time(m, d, PT_EV_RESTITUTION) >= 0) == rotated, "%s: restitution at %g s",
-                  rotated ? "rotated" : "transverse", pt_event_time(m, d, PT_EV_RESTITUTION));
-        CHECK_MSG((pt_event_time(m, d, PT_EV_EXTERNAL_ROTATION) >= 0) == rotated, "%s: external rotation at %g s",
-                  rotated ? "rotated" : "transverse", pt_event_time(m, d, PT_EV_EXTERNAL_ROTATION));
+        CHECK_EQ_INT(pt_event_time(m, d, PT_EV_INTERNAL_ROTATION) >= 0, cases[c].rotated);
+        CHECK_MSG((pt_event_time(m, d, PT_EV_RESTITUTION) >= 0) == cases[c].restitution,
+                  "case %zu (%s born at %+g, lag %+g, then %+g lag %+g): restitution at %g s", c, cases[c].position, b, lag,
+                  cases[c].head_after, cases[c].lag_after, pt_event_time(m, d, PT_EV_RESTITUTION));
+        CHECK_MSG((pt_event_time(m, d, PT_EV_EXTERNAL_ROTATION) >= 0) == cases[c].external,
+                  "case %zu (%s born at %+g, lag %+g, then %+g lag %+g): external rotation at %g s", c, cases[c].position, b,
+                  lag, cases[c].head_after, cases[c].lag_after, pt_event_time(m, d, PT_EV_EXTERNAL_ROTATION));
         pt_data_free(d);
         pt_model_free(m);
     }
@@ -272,7 +290,7 @@ static void expulsion_needs_the_head_born(void)
 {
     pt_model *m = kinematic("LOT", "");
     if (!m) return;
-    const waypoint w[] = {{0.10, 0, 0, 0}, {0.02, 0, 0, 0}, {0.02, 0, 0, -0.5}};
+    const waypoint w[] = {{0.10, 0, 0, 0, 0}, {0.02, 0, 0, 0, 0}, {0.02, 0, 0, -0.5, 0}};
     pt_data *d = play(m, w, 3, 1);
     CHECK(d->body_pos[3 * m->trunk_body + 1] < m->outlet_y);
     CHECK(pt_event_time(m, d, PT_EV_HEAD_BORN) < 0);
@@ -287,7 +305,7 @@ static void a_trunk_round_the_outside_is_no_delivery(void)
 {
     pt_model *m = kinematic("LOT", "");
     if (!m) return;
-    const waypoint w[] = {{0.10, 0, 0, 0}, {0.02, 0, 0, -0.5}, {-0.16, 0, 0, -0.5}, {-0.16, 0, 0, -0.8}};
+    const waypoint w[] = {{0.10, 0, 0, 0, 0}, {0.02, 0, 0, -0.5, 0}, {-0.16, 0, 0, -0.5, 0}, {-0.16, 0, 0, -0.8, 0}};
     pt_data *d = play(m, w, 4, 1);
     CHECK(pt_event_time(m, d, PT_EV_HEAD_BORN) > 1);
     CHECK(d->body_pos[3 * m->trunk_body + 1] < m->outlet_y - 0.5);
@@ -308,7 +326,7 @@ static void arrests_say_why(void)
         pt_model *m = kinematic(cases[c].pos, "");
         if (!m) return;
         double stop_y = cases[c].born ? -0.16 : -0.03;
-        const waypoint w[] = {{0.10, 0, 0, 0}, {0.03, 0, 15, 0}, {stop_y, cases[c].rot_end, 15, 0}};
+        const waypoint w[] = {{0.10, 0, 0, 0, 0}, {0.03, 0, 15, 0, 0}, {stop_y, cases[c].rot_end, 15, 0, 0}};
         pt_data *d = play(m, w, 3, 8);
         double t = pt_event_time(m, d, PT_EV_ARREST);
         CHECK_MSG(t > 0, "case %zu: no arrest", c);
@@ -339,6 +357,6 @@ static void labour_errors_are_named(void)
 
 CHECK_MAIN("labour", CASE(expulsion_profile), CASE(the_push_turns_to_the_fetal_axis_as_the_head_descends), CASE(fetal_positions_set_the_initial_rotation),
            CASE(cardinal_movements_in_order), CASE(internal_rotation_is_a_turn_towards_the_symphysis),
-           CASE(restitution_follows_an_internal_rotation), CASE(expulsion_needs_the_head_born),
+           CASE(restitution_untwists_and_external_rotation_follows_the_shoulders), CASE(expulsion_needs_the_head_born),
            CASE(a_trunk_round_the_outside_is_no_delivery), CASE(arrests_say_why),
            CASE(labour_errors_are_named))

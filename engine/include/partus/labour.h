@@ -13,8 +13,8 @@ enum ptt_event {
     PT_EV_INTERNAL_ROTATION,/* the occiput turns 45 degrees nearer OA, or to within 15 of it */
     PT_EV_EXTENSION,        /* after flexion, the head extends below station +2 */
     PT_EV_HEAD_BORN,        /* the whole head is past the outlet plane */
-    PT_EV_RESTITUTION,      /* after internal rotation, the born head turns 15 degrees */
-    PT_EV_EXTERNAL_ROTATION,/* after internal rotation, the born head has turned 45 degrees */
+    PT_EV_RESTITUTION,      /* after internal rotation, the born head untwists 15 degrees on its neck */
+    PT_EV_EXTERNAL_ROTATION,/* after internal rotation, the shoulders turn front-to-back, the head 15 degrees with them */
     PT_EV_EXPULSION,        /* after the head, the trunk is past the outlet plane: delivered */
     PT_EV_ARREST,           /* no descent for labour.stall_s; see pt_arrest_reason */
     PT_NEVENT
