@@ -86,6 +86,22 @@ static pt_quat fetal_rotation(const spec_labour *l)
     return ptu_q_mul(ptu_q_axis_angle(ptu_v3(1, 0, 0), -l->tilt), q);
 }
 
+/* Marks the fetus: the head, the trunk and every body a bushing joins to them that is not fixed
+ * (a shoulder girdle on the trunk; not the pelvis that holds the trunk upright). */
+static void mark_fetus(const pt_spec *s, int h, int t, int *fetal)
+{
+    for (int i = 0; i < s->nbody; i++) fetal[i] = i == h || i == t;
+    for (int grew = 1; grew;) {
+        grew = 0;
+        for (int k = 0; k < s->nbushing; k++) {
+            int p = body_index(s, s->bushing[k].parent), c = body_index(s, s->bushing[k].child);
+            if (p < 0 || c < 0 || fetal[p] == fetal[c]) continue;
+            int other = fetal[p] ? c : p;
+            if (!s->body[other].fixed) fetal[other] = 1, grew = 1;
+        }
+    }
+}
+
 void spec_place_fetus(const pt_spec *s, spec_body *out)
 {
     memcpy(out, s->body, sizeof(spec_body) * (size_t)s->nbody);
@@ -94,9 +110,11 @@ void spec_place_fetus(const pt_spec *s, spec_body *out)
     int h = body_index(s, l->head), t = body_index(s, l->trunk);
     pt_quat r = fetal_rotation(l);
     pt_vec3 pivot = ptu_v3_load(s->body[h].pos);
-    const int fetal[2] = {h, t};
-    for (int k = 0; k < 2; k++) {
-        spec_body *b = &out[fetal[k]];
+    int fetal[PT_SPEC_MAX_BODY];
+    mark_fetus(s, h, t, fetal);
+    for (int k = 0; k < s->nbody; k++) {
+        if (!fetal[k]) continue;
+        spec_body *b = &out[k];
         pt_vec3 rel = ptu_v3_sub(ptu_v3_load(b->pos), pivot);
         ptu_v3_store(b->pos, ptu_v3_add(ptu_v3_load(l->head_position), ptu_q_rotate(r, rel)));
         ptu_q_store(b->quat, ptu_q_mul(r, ptu_q_load(b->quat)));

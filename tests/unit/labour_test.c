@@ -135,6 +135,56 @@ static void fetal_positions_set_the_initial_rotation(void)
     pt_model_free(m);
 }
 
+/* The fetal position turns the whole fetus about the head: the head, the trunk and a shoulder
+ * girdle the scene joins to the trunk by a bushing keep their poses relative to one another; the
+ * fixed pelvis that holds the trunk upright by another bushing stays where it is. */
+static void a_shoulder_girdle_turns_with_the_trunk(void)
+{
+    static const char *json =
+        "{\"time_step_s\": 0.01, \"bodies\": ["
+        "{\"name\": \"pelvis\", \"mass_kg\": 1, \"fixed\": true, \"inertia_kg_m2\": [0.01, 0.01, 0.01], \"position_m\": [0.01, 0.02, 0.03]},"
+        "{\"name\": \"trunk\", \"mass_kg\": 2.1, \"position_m\": [0, -0.136, 0.01],"
+        " \"shape\": {\"type\": \"ellipsoid\", \"size_m\": [0.05, 0.1, 0.045]}},"
+        "{\"name\": \"shoulders\", \"mass_kg\": 0.4, \"position_m\": [0.004, -0.07, 0.012],"
+        " \"shape\": {\"type\": \"ellipsoid\", \"size_m\": [0.062, 0.025, 0.0425]}},"
+        "{\"name\": \"head\", \"mass_kg\": 1.5, \"position_m\": [0, 0, 0],"
+        " \"shape\": {\"type\": \"ellipsoid\", \"size_m\": [0.047, 0.05, 0.0575]}}],"
+        "\"neck\": {\"preset\": \"NM03-table-4.5\", \"parent_anchor_m\": [0, 0.1, 0]},"
+        "\"bushings\": [{\"name\": \"girdle\", \"parent\": \"trunk\", \"child\": \"shoulders\", \"parent_anchor_m\": [0.004, 0.066, 0.002],"
+        " \"k_shear_n_per_m\": 5000, \"k_compression_n_per_m\": 20000, \"k_tension_n_per_m\": 20000},"
+        " {\"name\": \"upright\", \"parent\": \"pelvis\", \"child\": \"trunk\", \"release_on\": \"head born\"}],"
+        "\"labour\": {\"fetal_position\": \"%s\", \"head_position_m\": [0, 0.1, 0], \"pelvis_tilt_deg\": 10}}";
+    const char *positions[] = {"LOT", "ROT", "OP", "LOA"};
+    for (size_t k = 0; k < sizeof positions / sizeof positions[0]; k++) {
+        char text[2048];
+        snprintf(text, sizeof text, json, positions[k]);
+        pt_model *m = scene_compile(text);
+        if (!m) return;
+        pt_data *d = pt_data_create(m);
+        int t = m->trunk_body, g = -1, p = -1;
+        for (int b = 0; b < m->nbody; b++) {
+            if (!strcmp(m->body_name[b], "shoulders")) g = b;
+            if (!strcmp(m->body_name[b], "pelvis")) p = b;
+        }
+        pt_quat qt = ptu_q_load(&d->body_quat[4 * t]), qg = ptu_q_load(&d->body_quat[4 * g]);
+        /* the girdle in the trunk's frame: where the scene put it, unturned */
+        pt_vec3 rel = ptu_q_unrotate(qt, ptu_v3_sub(ptu_v3_load(&d->body_pos[3 * g]), ptu_v3_load(&d->body_pos[3 * t])));
+        pt_quat qrel = ptu_q_mul(ptu_q_conj(qt), qg);
+        CHECK_MSG(fabs(rel.x - 0.004) < 1e-12 && fabs(rel.y - 0.066) < 1e-12 && fabs(rel.z - 0.002) < 1e-12,
+                  "%s: girdle at (%g, %g, %g) in the trunk's frame", positions[k], rel.x, rel.y, rel.z);
+        CHECK_NEAR(fabs(qrel.w), 1, 1e-12);
+        CHECK_NEAR(d->body_pos[3 * p], 0.01, 0);
+        CHECK_NEAR(d->body_pos[3 * p + 2], 0.03, 0);
+        CHECK_NEAR(d->body_quat[4 * p + 3], 1, 0);
+        /* and at rest: the girdle's bushing carries nothing at the start */
+        pt_step(m, d);
+        for (int b = 0; b < m->nbushing; b++)
+            if (!strcmp(m->bushing_name[b], "girdle")) CHECK(ptu_v3_norm(ptu_v3_load(&d->bushing_force[3 * b])) < 1e-9);
+        pt_data_free(d);
+        pt_model_free(m);
+    }
+}
+
 /* Moves head and trunk together (head origin to y, rotated by rot about the pelvis y axis from
  * the start, flexed by flex about the head's own x axis at its origin); the trunk's rotation lags
  * the head's by lag, which twists the neck. */
@@ -355,7 +405,7 @@ static void labour_errors_are_named(void)
     CHECK_MSG(strstr(err, "labour.expulsion.fetal_axis_to_station_cm: (2 cm) must not lie above"), "%s", err);
 }
 
-CHECK_MAIN("labour", CASE(expulsion_profile), CASE(the_push_turns_to_the_fetal_axis_as_the_head_descends), CASE(fetal_positions_set_the_initial_rotation),
+CHECK_MAIN("labour", CASE(expulsion_profile), CASE(the_push_turns_to_the_fetal_axis_as_the_head_descends), CASE(fetal_positions_set_the_initial_rotation), CASE(a_shoulder_girdle_turns_with_the_trunk),
            CASE(cardinal_movements_in_order), CASE(internal_rotation_is_a_turn_towards_the_symphysis),
            CASE(restitution_untwists_and_external_rotation_follows_the_shoulders), CASE(expulsion_needs_the_head_born),
            CASE(a_trunk_round_the_outside_is_no_delivery), CASE(arrests_say_why),

@@ -6,10 +6,13 @@
  * forward: without it the head leaves behind the levator, still flexed. Once born, the head of
  * this scene does not restitute: the rigid trunk's widest section is still at the inlet, and it
  * turns into the inlet's transverse diameter, taking the head on towards OA with it (the neck
- * hardly twists). A turn on is not a restitution, and the events must say so. */
+ * hardly twists). A turn on is not a restitution, and the events must say so. The trunk stays in
+ * the inlet; labour-lot-shoulder-girdle, the same scene with the shoulders by the neck, delivers
+ * it. */
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "scene.h"
 
@@ -93,6 +96,7 @@ static void the_head_turns_extends_and_is_born(void)
                              pt_event_name(order[k - 1]));
     }
     CHECK(ev(lot, a, PT_EV_ARREST) < 0);
+    CHECK(ev(lot, a, PT_EV_EXPULSION) < 0);
     /* once born, head and trunk turn on together towards OA: no restitution, no external rotation */
     CHECK(turned_on > 30);
     CHECK(twist_after < 10);
@@ -118,4 +122,44 @@ static void the_head_turns_extends_and_is_born(void)
     pt_model_free(open);
 }
 
-CHECK_MAIN("labour_cardinal", CASE(the_head_turns_extends_and_is_born))
+/* The same scene with a shoulder girdle 3.5 cm below the neck on a compliant joint, where the
+ * one-piece trunk had its widest section 11 cm below it: the head goes through the same
+ * movements and the whole trunk follows it out, shoulders first. */
+static void a_shoulder_girdle_lets_the_whole_trunk_out(void)
+{
+    pt_model *m = scene_file("assets/scenarios/labour-lot-shoulder-girdle.json");
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    int girdle = -1;
+    for (int b = 0; b < m->nbody; b++)
+        if (!strcmp(m->body_name[b], "shoulders")) girdle = b;
+    CHECK(girdle >= 0);
+    if (girdle < 0) return;
+    double most_turned = 0, girdle_out = -1;
+    long n = (long)(300 / m->dt + 0.5);
+    for (long i = 0; i < n && ev(m, d, PT_EV_EXPULSION) < 0; i++) {
+        pt_step(m, d);
+        if (girdle_out < 0 && d->body_pos[3 * girdle + 1] < m->outlet_y) girdle_out = d->time;
+        if (i % 100 || ev(m, d, PT_EV_EXTENSION) >= 0) continue;
+        pt_labour_metrics x;
+        pt_labour_metrics_of(m, d, &x);
+        most_turned = fmax(most_turned, x.rotation_deg);
+    }
+    const int order[] = {PT_EV_ENGAGEMENT, PT_EV_INTERNAL_ROTATION, PT_EV_EXTENSION, PT_EV_HEAD_BORN, PT_EV_EXPULSION};
+    printf("labour-lot-shoulder-girdle:");
+    for (size_t k = 0; k < sizeof order / sizeof order[0]; k++) printf(" %s %.1f s", pt_event_name(order[k]), ev(m, d, order[k]));
+    printf("; turned %.1f deg before extending; shoulders past the outlet at %.1f s\n", most_turned, girdle_out);
+    for (size_t k = 0; k < sizeof order / sizeof order[0]; k++) {
+        CHECK_MSG(ev(m, d, order[k]) >= 0, "no %s", pt_event_name(order[k]));
+        if (k > 0) CHECK_MSG(ev(m, d, order[k]) > ev(m, d, order[k - 1]), "%s before %s", pt_event_name(order[k]),
+                             pt_event_name(order[k - 1]));
+    }
+    CHECK(most_turned > 40);
+    CHECK(girdle_out > ev(m, d, PT_EV_HEAD_BORN) && girdle_out <= ev(m, d, PT_EV_EXPULSION));
+    CHECK(ev(m, d, PT_EV_ARREST) < 0);
+    CHECK(d->warnings == 0);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
+CHECK_MAIN("labour_cardinal", CASE(the_head_turns_extends_and_is_born), CASE(a_shoulder_girdle_lets_the_whole_trunk_out))
