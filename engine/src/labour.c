@@ -162,12 +162,13 @@ static int turned_towards_oa(double rot0, double rot)
     return from - now >= 45.0 || (from > 15.0 && now <= 15.0);
 }
 
-/* The neck's twist, head on trunk, deg (both pivots of NM04). */
-static double neck_twist(const pt_model *m, const pt_data *d)
+/* The head's angle on its trunk about neck axis k (0 flexion, 1 twist), rad: the sum over both
+ * pivots of NM04. */
+static double neck_angle(const pt_model *m, const pt_data *d, int k)
 {
-    double a = m->neck_bushing >= 0 ? d->bushing_angle[3 * m->neck_bushing + 1] : 0.0;
-    if (m->neck_bushing_lower >= 0) a += d->bushing_angle[3 * m->neck_bushing_lower + 1];
-    return a / PT_DEG;
+    double a = m->neck_bushing >= 0 ? d->bushing_angle[3 * m->neck_bushing + k] : 0.0;
+    if (m->neck_bushing_lower >= 0) a += d->bushing_angle[3 * m->neck_bushing_lower + k];
+    return a;
 }
 
 /* How far the shoulders' line (the trunk's x axis) lies from the pelvis's front-to-back axis in
@@ -200,8 +201,7 @@ void labour_update(const pt_model *m, pt_data *d)
     d->labour_out[2] = rot;
 
     const double *hc = &d->body_pos[3 * m->head_body], *tc = &d->body_pos[3 * m->trunk_body];
-    double neck_flexion = m->neck_bushing >= 0 ? d->bushing_angle[3 * m->neck_bushing] : 0.0;
-    if (m->neck_bushing_lower >= 0) neck_flexion += d->bushing_angle[3 * m->neck_bushing_lower];
+    double neck_flexion = neck_angle(m, d, 0);
 
     if (hc[1] <= 0) happen(d, PT_EV_ENGAGEMENT);
     if (lead.y <= tr[TR_LEAD0] - 0.01) happen(d, PT_EV_DESCENT);
@@ -213,7 +213,7 @@ void labour_update(const pt_model *m, pt_data *d)
         happen(d, PT_EV_HEAD_BORN);
         tr[TR_ROT_BORN] = rot;
         tr[TR_TRUNK_Y_BORN] = tc[1];
-        tr[TR_TWIST_BORN] = neck_twist(m, d);
+        tr[TR_TWIST_BORN] = neck_angle(m, d, 1) / PT_DEG;
     }
     /* After an internal rotation (1.2.5): restitution turns the born head back into line with
      * its shoulders, undoing 15 degrees of the twist the rotation put into the neck; external
@@ -222,7 +222,7 @@ void labour_update(const pt_model *m, pt_data *d)
      * nothing to restitute, and one that turns on with shoulders that stay across the pelvis is
      * not turning externally. */
     if (has(d, PT_EV_HEAD_BORN) && has(d, PT_EV_INTERNAL_ROTATION)) {
-        if (fabs(tr[TR_TWIST_BORN]) - fabs(neck_twist(m, d)) >= 15) happen(d, PT_EV_RESTITUTION);
+        if (fabs(tr[TR_TWIST_BORN]) - fabs(neck_angle(m, d, 1) / PT_DEG) >= 15) happen(d, PT_EV_RESTITUTION);
         if (shoulders_off_ap(m, d) <= 20 && fabs(rot - tr[TR_ROT_BORN]) >= 15) happen(d, PT_EV_EXTERNAL_ROTATION);
     }
     /* delivered: the trunk past the outlet after the head. A trunk whose centre was past it
