@@ -37,6 +37,19 @@ static pt_model *without_the_plate(void)
 
 static double ev(const pt_model *m, const pt_data *d, int e) { return pt_event_time(m, d, e); }
 
+/* Prints the events of order after the scene's name and checks that each happened, after the
+ * one before it. */
+static void check_in_order(const char *scene, const pt_model *m, const pt_data *d, const int *order, size_t n)
+{
+    printf("%s:", scene);
+    for (size_t k = 0; k < n; k++) printf(" %s %.1f s", pt_event_name(order[k]), ev(m, d, order[k]));
+    for (size_t k = 0; k < n; k++) {
+        CHECK_MSG(ev(m, d, order[k]) >= 0, "%s: no %s", scene, pt_event_name(order[k]));
+        if (k > 0) CHECK_MSG(ev(m, d, order[k]) > ev(m, d, order[k - 1]), "%s: %s before %s", scene, pt_event_name(order[k]),
+                             pt_event_name(order[k - 1]));
+    }
+}
+
 static void the_head_turns_extends_and_is_born(void)
 {
     pt_model *lot = scene_file("assets/scenarios/labour-lot-fetal-axis.json");
@@ -80,8 +93,7 @@ static void the_head_turns_extends_and_is_born(void)
         }
     }
     const int order[] = {PT_EV_ENGAGEMENT, PT_EV_INTERNAL_ROTATION, PT_EV_EXTENSION, PT_EV_HEAD_BORN};
-    printf("labour-lot-fetal-axis:");
-    for (size_t k = 0; k < sizeof order / sizeof order[0]; k++) printf(" %s %.1f s", pt_event_name(order[k]), ev(lot, a, order[k]));
+    check_in_order("labour-lot-fetal-axis", lot, a, order, sizeof order / sizeof order[0]);
     printf("; turned %.1f deg before extending, head centre %.1f cm in front of the inlet axis when born; ROT mirror within "
            "%.2f deg over 120 s (internal rotation at %.1f s); without the plate born at %.1f s, %.1f cm behind, flexed %.1f deg; "
            "born at %.1f deg, then turned on %.1f deg towards OA with the neck twisted at most %.1f deg\n",
@@ -90,11 +102,6 @@ static void the_head_turns_extends_and_is_born(void)
     /* descent and flexion first, then each movement after the one before it */
     CHECK(ev(lot, a, PT_EV_DESCENT) >= 0 && ev(lot, a, PT_EV_DESCENT) < ev(lot, a, PT_EV_INTERNAL_ROTATION));
     CHECK(ev(lot, a, PT_EV_FLEXION) >= 0 && ev(lot, a, PT_EV_FLEXION) < ev(lot, a, PT_EV_INTERNAL_ROTATION));
-    for (size_t k = 0; k < sizeof order / sizeof order[0]; k++) {
-        CHECK_MSG(ev(lot, a, order[k]) >= 0, "no %s", pt_event_name(order[k]));
-        if (k > 0) CHECK_MSG(ev(lot, a, order[k]) > ev(lot, a, order[k - 1]), "%s before %s", pt_event_name(order[k]),
-                             pt_event_name(order[k - 1]));
-    }
     CHECK(ev(lot, a, PT_EV_ARREST) < 0);
     CHECK(ev(lot, a, PT_EV_EXPULSION) < 0);
     /* once born, head and trunk turn on together towards OA: no restitution, no external rotation */
@@ -134,7 +141,11 @@ static void a_shoulder_girdle_lets_the_whole_trunk_out(void)
     for (int b = 0; b < m->nbody; b++)
         if (!strcmp(m->body_name[b], "shoulders")) girdle = b;
     CHECK(girdle >= 0);
-    if (girdle < 0) return;
+    if (girdle < 0) {
+        pt_data_free(d);
+        pt_model_free(m);
+        return;
+    }
     double most_turned = 0, girdle_out = -1;
     long n = (long)(300 / m->dt + 0.5);
     for (long i = 0; i < n && ev(m, d, PT_EV_EXPULSION) < 0; i++) {
@@ -146,14 +157,8 @@ static void a_shoulder_girdle_lets_the_whole_trunk_out(void)
         most_turned = fmax(most_turned, x.rotation_deg);
     }
     const int order[] = {PT_EV_ENGAGEMENT, PT_EV_INTERNAL_ROTATION, PT_EV_EXTENSION, PT_EV_HEAD_BORN, PT_EV_EXPULSION};
-    printf("labour-lot-shoulder-girdle:");
-    for (size_t k = 0; k < sizeof order / sizeof order[0]; k++) printf(" %s %.1f s", pt_event_name(order[k]), ev(m, d, order[k]));
+    check_in_order("labour-lot-shoulder-girdle", m, d, order, sizeof order / sizeof order[0]);
     printf("; turned %.1f deg before extending; shoulders past the outlet at %.1f s\n", most_turned, girdle_out);
-    for (size_t k = 0; k < sizeof order / sizeof order[0]; k++) {
-        CHECK_MSG(ev(m, d, order[k]) >= 0, "no %s", pt_event_name(order[k]));
-        if (k > 0) CHECK_MSG(ev(m, d, order[k]) > ev(m, d, order[k - 1]), "%s before %s", pt_event_name(order[k]),
-                             pt_event_name(order[k - 1]));
-    }
     CHECK(most_turned > 40);
     CHECK(girdle_out > ev(m, d, PT_EV_HEAD_BORN) && girdle_out <= ev(m, d, PT_EV_EXPULSION));
     CHECK(ev(m, d, PT_EV_ARREST) < 0);
