@@ -161,11 +161,7 @@ static void a_shoulder_girdle_turns_with_the_trunk(void)
         pt_model *m = scene_compile(text);
         if (!m) return;
         pt_data *d = pt_data_create(m);
-        int t = m->trunk_body, g = -1, p = -1;
-        for (int b = 0; b < m->nbody; b++) {
-            if (!strcmp(m->body_name[b], "shoulders")) g = b;
-            if (!strcmp(m->body_name[b], "pelvis")) p = b;
-        }
+        int t = m->trunk_body, g = pt_body_index(m, "shoulders"), p = pt_body_index(m, "pelvis");
         pt_quat qt = ptu_q_load(&d->body_quat[4 * t]), qg = ptu_q_load(&d->body_quat[4 * g]);
         /* the girdle in the trunk's frame: where the scene put it, unturned */
         pt_vec3 rel = ptu_q_unrotate(qt, ptu_v3_sub(ptu_v3_load(&d->body_pos[3 * g]), ptu_v3_load(&d->body_pos[3 * t])));

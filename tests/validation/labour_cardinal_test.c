@@ -12,7 +12,6 @@
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "scene.h"
 
@@ -137,9 +136,7 @@ static void a_shoulder_girdle_lets_the_whole_trunk_out(void)
     pt_model *m = scene_file("assets/scenarios/labour-lot-shoulder-girdle.json");
     if (!m) return;
     pt_data *d = pt_data_create(m);
-    int girdle = -1;
-    for (int b = 0; b < m->nbody; b++)
-        if (!strcmp(m->body_name[b], "shoulders")) girdle = b;
+    int girdle = pt_body_index(m, "shoulders");
     CHECK(girdle >= 0);
     if (girdle < 0) {
         pt_data_free(d);
