@@ -110,11 +110,17 @@ void pt_step(const pt_model *m, pt_data *d)
     }
     if (!tissue_ok) {
         /* The same motion would invert the tissue again: it and the bodies pressing on it stop,
-         * and for this step the tissue relaxes on its own, without contact. */
+         * and for this step the tissue relaxes against the stopped bodies, so that its push
+         * drives them back out at the next step. Relaxed on its own, the tissue flowed into a
+         * body it had pressed on, and the next step's projection crushed it again, at every
+         * step. Should the relaxation against the bodies fail too, the tissue relaxes alone. */
         tissue_stop(m, d);
         tissue_estimate_now(m, d);
         pt_state_save(m, d, backup);
-        if (tissue_advance(m, d, NULL, 0) != 0) pt_state_load(m, d, backup);
+        if (tissue_advance(m, d, NULL, 1) != 0) {
+            pt_state_load(m, d, backup);
+            if (tissue_advance(m, d, NULL, 0) != 0) pt_state_load(m, d, backup);
+        }
     }
     age_applied_forces(d, m->dt);
     d->nstep++;

@@ -11,8 +11,9 @@
  * Also: the rest is quiet (kinetic energy below 1e-6 J), mass scaling leaves the rest depth
  * unchanged, results are bit-identical on 1 and 2 threads, a snapshot resumes bit-identically,
  * a softer tissue set at run time lets the sphere sink deeper, a step that would invert an
- * element is rolled back without NaN, a failed tissue advance is undone by the step's backup, and
- * a block left with elements inverted recovers. */
+ * element is rolled back without NaN, a sphere stopped while it crushed the block is pushed back
+ * out by it, a failed tissue advance is undone by the step's backup, and a block left with
+ * elements inverted recovers. */
 #include <math.h>
 #include <omp.h>
 #include <stdlib.h>
@@ -175,9 +176,7 @@ static void threads_snapshot_and_runtime_material(void)
 }
 
 /* A 3 kN blow for 3 ms drives the sphere through the elements under it: the step that would
- * invert one is rolled back, the sphere and the tissue stop, and the scene settles again. (A
- * blow that crushes the elements under the sphere flat is not recoverable this way; the scene
- * then keeps rolling back, and counting it, until it is reset or restored.) */
+ * invert one is rolled back, the sphere and the tissue stop, and the scene settles again. */
 static void an_inverting_step_is_rolled_back(void)
 {
     pt_model *m = scene_compile(scenario(8, 1e-3));
@@ -197,6 +196,41 @@ static void an_inverting_step_is_rolled_back(void)
            1000 * r.depth, r.force);
     CHECK_REL(r.force, MASS * G, 0.01);
     CHECK(r.kinetic < 1e-6);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
+/* A 400 N push held for a quarter of a second (40 times the sphere's weight, as a clinician's
+ * hand on the haptic device might give) drives the sphere 26 mm into the 40 mm block, where the
+ * projection would crush the elements under it. The refused step stops the sphere, and the
+ * tissue relaxes against it, so that the tissue's push carries the sphere from the next step
+ * on: it rests in the block with one step refused, and once the push ends the tissue lifts it
+ * back out to rest on the block under its own weight. When the refused step let the tissue
+ * relax on its own, it flowed into the stopped sphere, and the next projection crushed it again:
+ * from 22 ms into the push every step was refused (228 of 250), and after the release too, the
+ * sphere held 32 mm deep with no tissue force on it. */
+static void a_sphere_stopped_by_a_crushing_push_is_pushed_back_out(void)
+{
+    pt_model *m = scene_compile(scenario(8, 1e-3));
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    rest before = settle(m, d, 0.5);
+    const double at[3] = {0, TOP, 0}, push[3] = {0, -400, 0};
+    CHECK_EQ_INT(pt_apply_force(m, d, 0, at, push, 0.25), PT_OK);
+    rest pushed = settle(m, d, 0.25);
+    rest after = settle(m, d, 2.0);
+    printf("under 400 N: depth %.2f mm, %ld steps refused, tissue force %.1f N; released: %ld more refused, at rest "
+           "with depth %.4f mm (before %.4f mm), force %.4f N, KE %.2g J\n",
+           1000 * pushed.depth, pushed.warnings - before.warnings, pushed.force, after.warnings - pushed.warnings,
+           1000 * after.depth, 1000 * before.depth, after.force, after.kinetic);
+    CHECK(pushed.warnings > before.warnings);
+    CHECK(pushed.warnings - before.warnings <= 10);
+    CHECK(pushed.depth > 0.015);
+    CHECK_REL(pushed.force, 400 + MASS * G, 0.1);
+    CHECK_EQ_INT(after.warnings, pushed.warnings);
+    CHECK(after.depth < 0.005);
+    CHECK_REL(after.force, MASS * G, 0.01);
+    CHECK(after.kinetic < 1e-6);
     pt_data_free(d);
     pt_model_free(m);
 }
@@ -337,5 +371,6 @@ static void a_block_left_inverted_recovers(void)
 
 CHECK_MAIN("tissue_scene", CASE(rests_on_the_tissue_like_the_second_method), CASE(mass_scaling_keeps_the_rest),
            CASE(threads_snapshot_and_runtime_material), CASE(an_inverting_step_is_rolled_back),
+           CASE(a_sphere_stopped_by_a_crushing_push_is_pushed_back_out),
            CASE(a_failed_tissue_advance_is_restored_by_the_step),
            CASE(a_block_left_inverted_recovers), CASE(a_stiffening_block_keeps_a_stable_substep))
