@@ -96,8 +96,11 @@ async function bone_force_is_plotted() {
     await req(page, 'pause');
     await req(page, 'reset');
     await waitFor(page, (x) => !x.running && x.simTime === 0, 'the scene did not stay paused at 0 after reset');
+    // Stepped 5 s of simulation per request: each must be answered within the viewer's 10 s,
+    // on a loaded machine too.
     const at = async (n) => {
-      const t = (await req(page, 'step', { n })).time_s;
+      let t;
+      for (let left = n; left > 0; left -= 2500) t = (await req(page, 'step', { n: Math.min(left, 2500) })).time_s;
       const s = await waitFor(page, (x) => Math.abs(x.simTime - t) < 1e-9 && x.plotLast.boneForce !== null && x.plotPoints.boneForce >= x.samples,
                               `plots never reached t = ${t} s`);
       return { s, m: await req(page, 'get_metrics') };
