@@ -158,6 +158,7 @@ static void write_stats(const char *path, servo_ctx *ctx, int n, const ptb_link_
     if (ptb_link_client_rtt_count(link) > 0) {
         fprintf(f, "link.rtt_ms.p50 %g\n", ptb_link_client_rtt_ms(link, 0.5));
         fprintf(f, "link.rtt_ms.p99 %g\n", ptb_link_client_rtt_ms(link, 0.99));
+        fprintf(f, "link.rtt_ms.max %g\n", ptb_link_client_rtt_ms(link, 1.0));
     }
     fprintf(f, "trace.dropped %llu\n", (unsigned long long)dropped);
     fclose(f);
