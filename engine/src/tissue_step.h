@@ -16,8 +16,9 @@ void tissue_couple(rigid_system *s);
 double *tissue_poses_before(const pt_model *m, pt_data *d);
 
 /* Advances every tissue over the step m->dt that the bodies have just taken from pose0 (as
- * saved above), projecting its nodes out of them when with_contact. Returns 0, or -1 when an element
- * inverted or a value blew up (the caller rolls the whole step back). No allocation. */
+ * saved above; NULL: bodies standing where they are), projecting its nodes out of them when
+ * with_contact. Returns 0, or -1 when an element inverted or a value blew up (the caller rolls
+ * the whole step back). No allocation. */
 int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_contact);
 
 /* Stops (zero velocity) every tissue node and every body a tissue touches: the recovery after a
