@@ -200,8 +200,8 @@ static void an_inverting_step_is_rolled_back(void)
     pt_model_free(m);
 }
 
-/* A 400 N push held for a quarter of a second (40 times the sphere's weight, as a clinician's
- * hand on the haptic device might give) drives the sphere 26 mm into the 40 mm block, where the
+/* A 400 N push held for a quarter of a second (40 times the sphere's weight, as a scripted
+ * client's "apply_force" may give) drives the sphere 26 mm into the 40 mm block, where the
  * projection would crush the elements under it. The refused step stops the sphere, and the
  * tissue relaxes against it, so that the tissue's push carries the sphere from the next step
  * on: it rests in the block with one step refused, and once the push ends the tissue lifts it
