@@ -109,8 +109,7 @@ def analytic(workdir):
         peer.wait()
 
 
-def main():
-    workdir = tempfile.mkdtemp(prefix="haptic-labour-")
+def main(workdir):
     scenarios = scenario_dir(workdir)
     rtt = {"analytic": analytic(workdir)}
     rtt["labour"], rtf = partusd(workdir, scenarios, "coarse")
@@ -127,4 +126,5 @@ def main():
         print(f"haptic.{name}.rtt_p99_over_analytic {ratio:.3f}")
 
 
-main()
+with tempfile.TemporaryDirectory(prefix="haptic-labour-") as top:
+    main(top)
