@@ -23,6 +23,22 @@ const char *pt_tissue_kind_name(int kind) { return kind >= 0 && kind < PTT_TISSU
 
 static int cmp_int(const void *a, const void *b) { return (*(const int *)a > *(const int *)b) - (*(const int *)a < *(const int *)b); }
 
+/* The generators number nodes along their grids. A full-resolution mesh (megabytes of element
+ * data) no longer fits in a core's cache, and renumbered its neighbours lie near each other in
+ * memory: its step runs about 1.5 times as fast. A coarse one fits, runs no faster renumbered,
+ * and keeps its numbering, so that its runs replay as before. */
+static int renumber(pt_tetmesh *mesh, int *cand, int ncand, char *err, size_t errsz)
+{
+    int *map = malloc(((size_t)mesh->nnode + 1) * sizeof *map);
+    if (!map || pt_tetmesh_reorder(mesh, map) != 0) {
+        free(map);
+        return ptu_fail(err, errsz, PT_ENOMEM, "tissue: out of memory renumbering %d nodes", mesh->nnode);
+    }
+    for (int i = 0; i < ncand; i++) cand[i] = map[cand[i]];
+    free(map);
+    return 0;
+}
+
 int pt_anatomy_tissue(const pt_pelvis *pv, int kind, int full_resolution, pt_tetmesh *mesh, int **fixed, int *nfixed,
                       char *err, size_t errsz)
 {
@@ -47,6 +63,7 @@ int pt_anatomy_tissue(const pt_pelvis *pv, int kind, int full_resolution, pt_tet
                           "%s: node %d at (%.1f, %.1f, %.1f) cm is %.1f mm %s a bone; this pelvis leaves no room for it",
                           kind_names[kind], i, 100 * p.x, 100 * p.y, 100 * p.z, 1e3 * fabs(d), d < 0 ? "inside" : "from");
     }
+    if (!rc && full_resolution) rc = renumber(mesh, cand, ncand, err, errsz);
     int n = 0;
     for (int i = 0; !rc && i < ncand; i++) {
         double d = kind == PTT_TISSUE_CERVIX

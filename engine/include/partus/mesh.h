@@ -43,6 +43,11 @@ double pt_tet_signed_volume(const double *a, const double *b, const double *c, c
  * smaller than rel_tol times its longest edge cubed is reported by index. */
 int pt_tetmesh_check(const pt_tetmesh *m, double rel_tol, char *err, size_t errsz);
 
+/* Renumbers m for memory locality: nodes in reverse Cuthill-McKee order, elements in the order
+ * of their lowest node, each element's corners in their order. new_of_old (m->nnode) receives
+ * each node's new index. Returns 0, or -1 out of memory with m unchanged. */
+int pt_tetmesh_reorder(pt_tetmesh *m, int *new_of_old);
+
 /* The boundary faces (faces used by one element), oriented outwards. out->vert is a copy of
  * m->node, so triangle indices are mesh node indices. */
 int pt_tetmesh_boundary(const pt_tetmesh *m, pt_surfmesh *out, char *err, size_t errsz);
