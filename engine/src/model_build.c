@@ -106,6 +106,13 @@ void model_build_layout(pt_model *m)
     PT_STATE_SCALARS(HASH_FIELD)
     PT_STATE_ARRAYS(HASH_FIELD)
 #undef HASH_FIELD
+    /* A tissue's displacements are indexed by its mesh's nodes: a state saved with another mesh
+     * of the same size (other anatomy, another numbering) is another layout, not this one. */
+    for (int i = 0; m->tissues && i < m->tissues->ntissue; i++) {
+        const pt_tetmesh *t = &m->tissues->tissue[i].mesh;
+        h = fnv1a(h, t->node, 3 * sizeof *t->node * (size_t)t->nnode);
+        h = fnv1a(h, t->elem, 4 * sizeof *t->elem * (size_t)t->nelem);
+    }
     m->layout_hash = h;
     /* rollback copy of the state plus the rigid-body system, each 64-byte aligned */
     m->arena_size = (pt_state_bytes(m) + 64) + rigid_system_bytes(m) + 256 + contact_arena_bytes(m) +

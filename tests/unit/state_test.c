@@ -129,6 +129,41 @@ static void reset_returns_to_the_initial_state(void)
     pt_model_free(m);
 }
 
+/* Two blocks of soft tissue with the same cells, one 1 mm wider: states of the same size whose
+ * displacements belong to other nodes. */
+static pt_model *block_scene(double half_width)
+{
+    char json[1024];
+    snprintf(json, sizeof json,
+             "{\"time_step_s\": 0.001, \"gravity\": true, \"bodies\": [{\"name\": \"ground\", \"mass_kg\": 1,"
+             " \"fixed\": true, \"inertia_kg_m2\": [1, 1, 1]}],"
+             "\"tissues\": [{\"name\": \"block\", \"box\": {\"lo_m\": [-%g, 0, -0.03], \"hi_m\": [%g, 0.02, 0.03],"
+             " \"cells\": [4, 2, 4]}, \"fix_plane\": {\"normal\": [0, 1, 0], \"offset_m\": 0}}]}",
+             half_width, half_width);
+    return scene_compile(json);
+}
+
+static void a_state_of_another_tissue_mesh_is_refused(void)
+{
+    pt_model *a = block_scene(0.03), *b = block_scene(0.031);
+    if (!a || !b) return;
+    pt_data *da = pt_data_create(a), *db = pt_data_create(b);
+    for (int i = 0; i < 50; i++) pt_step(a, da);
+    CHECK_EQ_INT((long)pt_snapshot_size(a), (long)pt_snapshot_size(b));
+    size_t n = pt_snapshot_size(a);
+    unsigned char *snap = malloc(n);
+    CHECK_EQ_INT(pt_snapshot(a, da, snap, n), (long)n);
+    uint64_t before = pt_state_hash(b, db);
+    CHECK_EQ_INT(pt_restore(b, db, snap, n), PT_ELAYOUT);
+    CHECK(pt_state_hash(b, db) == before);
+    CHECK_EQ_INT(pt_restore(a, da, snap, n), PT_OK);
+    free(snap);
+    pt_data_free(da);
+    pt_data_free(db);
+    pt_model_free(a);
+    pt_model_free(b);
+}
+
 CHECK_MAIN("state", CASE(restore_then_step_equals_uninterrupted), CASE(corrupt_or_foreign_snapshots_are_rejected),
            CASE(checkpoint_round_trip_and_damage), CASE(hash_is_independent_of_thread_count),
-           CASE(reset_returns_to_the_initial_state))
+           CASE(reset_returns_to_the_initial_state), CASE(a_state_of_another_tissue_mesh_is_refused))

@@ -13,7 +13,8 @@
 /* 64-bit FNV-1a over every state field, in field-table order. */
 uint64_t pt_state_hash(const pt_model *m, const pt_data *d);
 
-/* Hash of the state layout (field names and sizes) of models like m. */
+/* Hash of the state layout of models like m: field names and sizes, and the rest geometry and
+ * numbering of its tissue meshes (their displacements are indexed by node). */
 uint64_t pt_layout_hash(const pt_model *m);
 
 /* Bytes a snapshot of m takes. */
