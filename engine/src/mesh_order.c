@@ -1,7 +1,8 @@
 /* Renumbering a tetrahedral mesh for memory locality: reverse Cuthill-McKee on the node graph,
  * then the elements in the order of their lowest node. The TLED kernel reads each element's
  * four nodes and the gather each node's elements; with neighbours near each other in memory
- * both stay within a few cache lines of the last ones. */
+ * both stay within a few cache lines of the last ones, and when the threads split elements and
+ * nodes into contiguous shares, each thread's elements touch mostly its own nodes. */
 #include "partus/mesh.h"
 
 #include <stdlib.h>
