@@ -24,10 +24,10 @@ const char *pt_tissue_kind_name(int kind) { return kind >= 0 && kind < PTT_TISSU
 static int cmp_int(const void *a, const void *b) { return (*(const int *)a > *(const int *)b) - (*(const int *)a < *(const int *)b); }
 
 /* The generators number nodes along their grids, so an element's corners lie far apart in
- * memory and, on two threads, often in the other thread's share of the nodes. A full-resolution mesh
- * (megabytes of element data) steps 1.3 to 1.9 times as fast renumbered on two threads. A coarse
- * one fits in a core's cache, runs no faster renumbered, and keeps its numbering, so that its
- * runs replay as before. */
+ * memory and, on two threads, often in the other thread's share of the nodes. A full-resolution
+ * mesh (megabytes of element data) steps 1.3 to 1.9 times as fast renumbered on two threads. A
+ * coarse one fits in a core's cache, runs no faster renumbered, and keeps its numbering, so that
+ * its runs replay as before. */
 static int renumber(pt_tetmesh *mesh, int *cand, int ncand, char *err, size_t errsz)
 {
     int *map = malloc(((size_t)mesh->nnode + 1) * sizeof *map);

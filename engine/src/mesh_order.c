@@ -67,7 +67,7 @@ static int bfs(const node_graph *g, int start, unsigned char *seen, int *order, 
 
 /* A start far from the rest of its component (George and Liu's pseudo-peripheral node): the
  * lowest-degree node of the last level of a breadth-first search, taken while the search gets
- * deeper from it. Leaves seen[] as it found it. */
+ * deeper from it, at most 8 times. Leaves seen[] as it found it. */
 static int peripheral(const node_graph *g, int start, unsigned char *seen, int *order, int len)
 {
     int best_depth = 0;

@@ -35,7 +35,10 @@ static int bandwidth(const pt_tetmesh *m)
     int w = 0;
     for (int e = 0; e < m->nelem; e++)
         for (int a = 0; a < 4; a++)
-            for (int b = 0; b < 4; b++) w = abs(m->elem[4 * e + a] - m->elem[4 * e + b]) > w ? abs(m->elem[4 * e + a] - m->elem[4 * e + b]) : w;
+            for (int b = 0; b < 4; b++) {
+                int gap = abs(m->elem[4 * e + a] - m->elem[4 * e + b]);
+                if (gap > w) w = gap;
+            }
     return w;
 }
 
