@@ -86,6 +86,13 @@ static int peripheral(const node_graph *g, int start, unsigned char *seen, int *
     return start;
 }
 
+static int lowest(const int c[4])
+{
+    int lo = c[0];
+    for (int a = 1; a < 4; a++) lo = c[a] < lo ? c[a] : lo;
+    return lo;
+}
+
 int pt_tetmesh_reorder(pt_tetmesh *m, int *new_of_old)
 {
     node_graph g = {NULL, NULL};
@@ -104,21 +111,11 @@ int pt_tetmesh_reorder(pt_tetmesh *m, int *new_of_old)
     memcpy(m->node, node, (size_t)nn * 3 * sizeof *node);
     /* elements by their lowest new node, ties in their old order (a counting sort) */
     for (int e = 0; e < ne; e++) {
-        int lo = nn;
-        for (int a = 0; a < 4; a++) {
-            int v = new_of_old[m->elem[4 * e + a]];
-            elem[4 * e + a] = v;
-            if (v < lo) lo = v;
-        }
-        count[lo + 1]++;
+        for (int a = 0; a < 4; a++) elem[4 * e + a] = new_of_old[m->elem[4 * e + a]];
+        count[lowest(elem + 4 * e) + 1]++;
     }
     for (int n = 0; n < nn - 1; n++) count[n + 1] += count[n];
-    for (int e = 0; e < ne; e++) {
-        const int *c = elem + 4 * e;
-        int lo = c[0];
-        for (int a = 1; a < 4; a++) lo = c[a] < lo ? c[a] : lo;
-        memcpy(m->elem + 4 * count[lo]++, c, 4 * sizeof *c);
-    }
+    for (int e = 0; e < ne; e++) memcpy(m->elem + 4 * count[lowest(elem + 4 * e)]++, elem + 4 * e, 4 * sizeof *elem);
     rc = 0;
 out:
     free(g.ptr);
