@@ -18,14 +18,14 @@ while IFS= read -r f; do suites+=("$f"); done < <(
   find tests/integration tests/e2e -maxdepth 1 -type f -perm -u+x \
        \( -name '*_test.py' -o -name '*_test.sh' -o -name '*_test.mjs' \) 2>/dev/null | sort)
 
-# One suite into its log, with OpenMP teams of $2 threads (when given); its counts, exit status
-# and seconds into the log's .result.
+# One suite into its log, with OpenMP teams of $2 threads and at niceness $3 (when given); its
+# counts, exit status and seconds into the log's .result.
 limit=900
 run_suite() {
   local s=$1 log="$logdir/$(echo "$1" | tr '/' '_').log" start rc
   start=$(date +%s)
   if [ -n "${2:-}" ]; then
-    OMP_NUM_THREADS=$2 timeout --kill-after=10 "$limit" "$s" >"$log" 2>&1 </dev/null
+    OMP_NUM_THREADS=$2 nice -n "${3:-0}" timeout --kill-after=10 "$limit" "$s" >"$log" 2>&1 </dev/null
   else
     timeout --kill-after=10 "$limit" "$s" >"$log" 2>&1 </dev/null
   fi
@@ -49,8 +49,10 @@ report() {
 # The compiled suites run in-process, so they run side by side, one per core, each with the
 # cores left to it as its OpenMP threads (teams spinning on a shared core slow each other down
 # several times; the suites that compare thread counts set their own). The integration and
-# browser suites, which start servers and browsers, run one at a time after them. Lines are
-# printed in suite order either way.
+# browser suites start servers and browsers that keep to the wall clock, so they run one at a
+# time, beside the compiled suites and at normal priority, while the compiled suites run at the
+# lowest (nice 19): these take only the CPU the servers and browsers leave idle. Lines are
+# printed in suite order once all have finished.
 jobs_max=${PARTUS_TEST_JOBS:-$(nproc)}
 if ! [[ "$jobs_max" =~ ^[1-9][0-9]*$ ]]; then
   echo "tests/run.sh: PARTUS_TEST_JOBS must be a whole number from 1 up, not '$jobs_max'" >&2
@@ -66,12 +68,15 @@ done
 launch=()
 for s in "${side_by_side[@]}"; do [[ "$s" == "$build"/tests/validation/* ]] && launch+=("$s"); done
 for s in "${side_by_side[@]}"; do [[ "$s" != "$build"/tests/validation/* ]] && launch+=("$s"); done
-for s in "${launch[@]}"; do
-  while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n; done
-  run_suite "$s" "$threads_each" &
-done
+(
+  for s in "${launch[@]}"; do
+    while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n; done
+    run_suite "$s" "$threads_each" 19 &
+  done
+  wait
+) &
+for s in "${one_by_one[@]}"; do run_suite "$s"; done
 wait
-for s in "${side_by_side[@]}"; do report "$s"; done
-for s in "${one_by_one[@]}"; do run_suite "$s"; report "$s"; done
+for s in "${side_by_side[@]}" "${one_by_one[@]}"; do report "$s"; done
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
