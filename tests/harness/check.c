@@ -29,8 +29,22 @@ static int selected(const char *name, int argc, char **argv)
     return 0;
 }
 
+/* "--list" prints the case names, one per line; any other arguments name the cases to run, each
+ * of which must exist. */
 int check_run(const char *suite, const check_case *cases, int ncases, int argc, char **argv)
 {
+    if (argc == 2 && strcmp(argv[1], "--list") == 0) {
+        for (int i = 0; i < ncases; i++) printf("%s\n", cases[i].name);
+        return 0;
+    }
+    for (int i = 1; i < argc; i++) {
+        int known = 0;
+        for (int k = 0; k < ncases && !known; k++) known = strcmp(argv[i], cases[k].name) == 0;
+        if (!known) {
+            fprintf(stderr, "%s: no case named '%s' (--list prints them)\n", suite, argv[i]);
+            return 2;
+        }
+    }
     int failed = 0;
     current_suite = suite;
     for (int i = 0; i < ncases; i++) {

@@ -53,28 +53,19 @@ static void the_head_turns_extends_and_is_born(void)
 {
     pt_model *lot = scene_file("assets/scenarios/labour-lot-fetal-axis.json");
     pt_model *rot = scene_file("assets/scenarios/labour-rot-fetal-axis.json");
-    pt_model *open = without_the_plate();
-    if (!lot || !rot || !open) return;
-    pt_data *a = pt_data_create(lot), *b = pt_data_create(rot), *c = pt_data_create(open);
+    if (!lot || !rot) return;
+    pt_data *a = pt_data_create(lot), *b = pt_data_create(rot);
     int head = lot->head_body;
-    long n = (long)(320 / lot->dt + 0.5), mirror_until = (long)(120 / lot->dt + 0.5), control = (long)(130 / lot->dt + 0.5);
-    double worst_mirror = 0, most_turned = 0, z_born = NAN, z_open_born = NAN, flexion_open_born = NAN;
-    double rot_born = NAN, turned_on = 0, twist_after = 0;
+    long n = (long)(320 / lot->dt + 0.5), mirror_until = (long)(120 / lot->dt + 0.5);
+    double worst_mirror = 0, most_turned = 0, z_born = NAN, rot_born = NAN, turned_on = 0, twist_after = 0;
     for (long i = 0; i < n; i++) {
         pt_step(lot, a);
         if (i < mirror_until) pt_step(rot, b);
-        if (i < control) pt_step(open, c);
         if (isnan(z_born) && ev(lot, a, PT_EV_HEAD_BORN) >= 0) {
             pt_labour_metrics mb;
             pt_labour_metrics_of(lot, a, &mb);
             z_born = a->body_pos[3 * head + 2];
             rot_born = mb.rotation_deg;
-        }
-        if (isnan(z_open_born) && ev(open, c, PT_EV_HEAD_BORN) >= 0) {
-            pt_metrics_t mt;
-            pt_metrics(open, c, &mt);
-            z_open_born = c->body_pos[3 * head + 2];
-            flexion_open_born = mt.neck_flexion / PT_DEG;
         }
         if (i % 100) continue;
         pt_labour_metrics ma, mb;
@@ -94,10 +85,9 @@ static void the_head_turns_extends_and_is_born(void)
     const int order[] = {PT_EV_ENGAGEMENT, PT_EV_INTERNAL_ROTATION, PT_EV_EXTENSION, PT_EV_HEAD_BORN};
     check_in_order("labour-lot-fetal-axis", lot, a, order, sizeof order / sizeof order[0]);
     printf("; turned %.1f deg before extending, head centre %.1f cm in front of the inlet axis when born; ROT mirror within "
-           "%.2f deg over 120 s (internal rotation at %.1f s); without the plate born at %.1f s, %.1f cm behind, flexed %.1f deg; "
-           "born at %.1f deg, then turned on %.1f deg towards OA with the neck twisted at most %.1f deg\n",
-           most_turned, 100 * z_born, worst_mirror, ev(rot, b, PT_EV_INTERNAL_ROTATION), ev(open, c, PT_EV_HEAD_BORN),
-           -100 * z_open_born, flexion_open_born, rot_born, turned_on, twist_after);
+           "%.2f deg over 120 s (internal rotation at %.1f s); born at %.1f deg, then turned on %.1f deg towards OA with the "
+           "neck twisted at most %.1f deg\n",
+           most_turned, 100 * z_born, worst_mirror, ev(rot, b, PT_EV_INTERNAL_ROTATION), rot_born, turned_on, twist_after);
     /* descent and flexion first, then each movement after the one before it */
     CHECK(ev(lot, a, PT_EV_DESCENT) >= 0 && ev(lot, a, PT_EV_DESCENT) < ev(lot, a, PT_EV_INTERNAL_ROTATION));
     CHECK(ev(lot, a, PT_EV_FLEXION) >= 0 && ev(lot, a, PT_EV_FLEXION) < ev(lot, a, PT_EV_INTERNAL_ROTATION));
@@ -114,17 +104,39 @@ static void the_head_turns_extends_and_is_born(void)
     CHECK(ev(rot, b, PT_EV_INTERNAL_ROTATION) > 0);
     /* extended forward under the pubic arch: the born head's centre in front of the inlet axis */
     CHECK(z_born > 0.02);
-    /* without the plate: born behind the inlet axis, still flexed, with no extension before it */
-    CHECK(ev(open, c, PT_EV_HEAD_BORN) > 0);
-    CHECK(z_open_born < -0.01);
-    CHECK(flexion_open_born > 30);
-    CHECK(ev(open, c, PT_EV_EXTENSION) < 0 || ev(open, c, PT_EV_EXTENSION) > ev(open, c, PT_EV_HEAD_BORN));
-    CHECK(a->warnings + b->warnings + c->warnings == 0);
+    CHECK(a->warnings + b->warnings == 0);
     pt_data_free(a);
     pt_data_free(b);
-    pt_data_free(c);
     pt_model_free(lot);
     pt_model_free(rot);
+}
+
+/* The control: without the plate the head leaves behind the levator, born behind the inlet axis
+ * and still flexed, with no extension before it. */
+static void without_the_plate_the_head_is_born_behind_and_flexed(void)
+{
+    pt_model *open = without_the_plate();
+    if (!open) return;
+    pt_data *c = pt_data_create(open);
+    int head = open->head_body;
+    long n = (long)(130 / open->dt + 0.5);
+    double z_born = NAN, flexion_born = NAN;
+    for (long i = 0; i < n && isnan(z_born); i++) {
+        pt_step(open, c);
+        if (ev(open, c, PT_EV_HEAD_BORN) < 0) continue;
+        pt_metrics_t mt;
+        pt_metrics(open, c, &mt);
+        z_born = c->body_pos[3 * head + 2];
+        flexion_born = mt.neck_flexion / PT_DEG;
+    }
+    printf("without the plate: born at %.1f s, %.1f cm behind the inlet axis, flexed %.1f deg\n",
+           ev(open, c, PT_EV_HEAD_BORN), -100 * z_born, flexion_born);
+    CHECK(ev(open, c, PT_EV_HEAD_BORN) > 0);
+    CHECK(z_born < -0.01);
+    CHECK(flexion_born > 30);
+    CHECK(ev(open, c, PT_EV_EXTENSION) < 0 || ev(open, c, PT_EV_EXTENSION) > ev(open, c, PT_EV_HEAD_BORN));
+    CHECK(c->warnings == 0);
+    pt_data_free(c);
     pt_model_free(open);
 }
 
@@ -164,4 +176,5 @@ static void a_shoulder_girdle_lets_the_whole_trunk_out(void)
     pt_model_free(m);
 }
 
-CHECK_MAIN("labour_cardinal", CASE(the_head_turns_extends_and_is_born), CASE(a_shoulder_girdle_lets_the_whole_trunk_out))
+CHECK_MAIN("labour_cardinal", CASE(the_head_turns_extends_and_is_born),
+           CASE(without_the_plate_the_head_is_born_behind_and_flexed), CASE(a_shoulder_girdle_lets_the_whole_trunk_out))
