@@ -7,11 +7,15 @@ cd "$(dirname "$0")/.."
 debian_packages=(
   build-essential pkg-config
   libwebsockets-dev libjansson-dev libccd-dev libsuitesparse-dev zlib1g-dev
+  libopenblas0-openmp
   python3 python3-websockets
   chromium
   clang libclang-rt-14-dev
   nginx-light openssl
 )
+# CHOLMOD's supernodal factorisation is dense BLAS work: without OpenBLAS, Debian serves it the
+# reference BLAS, several times slower. The OpenMP build keeps to OMP_NUM_THREADS, as the engine
+# does.
 # Node.js may come with the machine image rather than from Debian.
 command -v npm >/dev/null 2>&1 || debian_packages+=(nodejs npm)
 
