@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Runs every test suite, each in its own process with a time-out (a validation suite one process per
-# case), and prints the totals.
+# Runs every test suite, each in its own process with a time-out (a validation suite, one
+# process per case), and prints the totals.
 # PARTUS_TEST_JOBS sets how many compiled suites run at once (default: the number of cores).
 # A suite reports one line per case: "PASS name" or "FAIL name". A suite that dies or
 # times out without reporting counts as one failure.
