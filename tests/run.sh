@@ -66,20 +66,25 @@ report() {
 # The compiled suites run in-process, so they run side by side, one per core, each with the
 # cores left to it as its OpenMP threads (teams spinning on a shared core slow each other down
 # several times; the suites that compare thread counts set their own). The integration and
-# browser suites start servers and browsers that keep to the wall clock, so they run one at a
-# time, beside the compiled suites and at normal priority, while the compiled suites run at the
-# lowest (nice 19): these take only the CPU the servers and browsers leave idle. Lines are
-# printed once all have finished, validation cases first, in the order they were started.
+# browser suites start servers and browsers, so they run one at a time, beside the compiled
+# suites and at normal priority, while the compiled suites run at the lowest (nice 19): these
+# take the CPU the servers and browsers leave idle. A suite whose file says "partus-test: alone"
+# checks timing against the wall clock (a servo loop's ticks, a real-time factor, a page at
+# ease), which another process on the machine disturbs however low its priority: such suites
+# run last, one at a time, with nothing beside them. Lines are printed once all have finished,
+# validation cases first, in the order they were started.
 jobs_max=${PARTUS_TEST_JOBS:-$(nproc)}
 if ! [[ "$jobs_max" =~ ^[1-9][0-9]*$ ]]; then
   echo "tests/run.sh: PARTUS_TEST_JOBS must be a whole number from 1 up, not '$jobs_max'" >&2
   exit 2
 fi
 threads_each=${OMP_NUM_THREADS:-$(( $(nproc) / jobs_max > 0 ? $(nproc) / jobs_max : 1 ))}
-side_by_side=() one_by_one=()
+side_by_side=() one_by_one=() alone=()
 for s in "${suites[@]}"; do
   [ -n "$pattern" ] && [[ "$s" != *$pattern* ]] && continue
-  if [[ "$s" == "$build"/* ]]; then side_by_side+=("$s"); else one_by_one+=("$s"); fi
+  if [[ "$s" == "$build"/* ]]; then side_by_side+=("$s")
+  elif head -n 5 "$s" | grep -q 'partus-test: alone'; then alone+=("$s")
+  else one_by_one+=("$s"); fi
 done
 # The validation suites, the long ones, start first: the last to finish is then a short one.
 launch=()
@@ -98,6 +103,7 @@ for s in "${side_by_side[@]}"; do [[ "$s" != "$build"/tests/validation/* ]] && l
 ) &
 for s in "${one_by_one[@]}"; do run_suite "$s"; done
 wait
-for s in "${launch[@]}" "${one_by_one[@]}"; do report "$s"; done
+for s in "${alone[@]}"; do run_suite "$s"; done
+for s in "${launch[@]}" "${one_by_one[@]}" "${alone[@]}"; do report "$s"; done
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

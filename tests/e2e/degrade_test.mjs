@@ -1,4 +1,5 @@
 #!/usr/bin/env node
+// partus-test: alone (a page at ease must keep full quality)
 // Graceful degradation in headless Chromium against a real partusd running
 // assets/scenarios/tissue-demo.json: a page whose CPU is slowed (CDP CPU throttling) lowers its
 // resolution, then draws the tissues as plain surfaces (no displacement colours or legend), and

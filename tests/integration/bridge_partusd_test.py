@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# partus-test: alone (the devices render at 1 kHz against a partusd that keeps to the wall clock)
 """partus-bridge against a real partusd: simulated hands push the fetal head through one device
 (flexion) or two (axial rotation) on the neck bench (trunk held, NM03 neck, no scripted loads).
 The head turns in partusd; the devices feel the neck resist; and the angle and neck torque reached

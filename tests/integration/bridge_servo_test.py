@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# partus-test: alone (the servo loop's 1 kHz ticks and watchdog deadlines are wall-clock times)
 """partus-bridge with simulated devices against partus-bridge-peer (the analytic server end of
 the haptic link): real processes on a UNIX socket, each case with its own time-outs. What the
 device felt is read back from the bridge's trace (one row per servo tick) and checked against

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# partus-test: alone (compares the real-time factor with and without a stalled viewer)
 """Streaming: late joiners get the scene then the latest keyframe; reconnecting resumes the
 stream of the same running session; frames are encoded once and shared; subscriptions choose
 fields and rate, and a frame held back for a subscriber's rate never goes out after a newer
