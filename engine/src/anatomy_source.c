@@ -14,7 +14,7 @@ int anat_source_from_name(const char *name)
 
 const char *anat_source_names(void) { return "gynecoid, android, anthropoid, platypelloid or vhf"; }
 
-int anat_source_build(int source, int decimated, pt_pelvis *out, char *err, size_t errsz)
+static int source_build(int source, int decimated, pt_pelvis *out, char *err, size_t errsz)
 {
     if (source == ANAT_SOURCE_VHF) {
         char dir[1024];
@@ -31,4 +31,26 @@ int anat_source_build(int source, int decimated, pt_pelvis *out, char *err, size
         return ptu_fail(err, errsz, PT_EINVAL, "pelvis: unknown source %d", source);
     }
     return pt_anatomy_pelvis_procedural(&p, out, err, errsz);
+}
+
+const pt_pelvis *anat_pelves_get(anat_pelves *c, int source, int decimated, char *err, size_t errsz)
+{
+    if (source < 0 || source > ANAT_SOURCE_VHF) {
+        ptu_fail(err, errsz, PT_EINVAL, "pelvis: unknown source %d", source);
+        return NULL;
+    }
+    /* Only the VHF pelvis has a decimated version; the procedural ones ignore the flag. */
+    int k = source == ANAT_SOURCE_VHF && decimated ? ANAT_SOURCE_VHF + 1 : source;
+    if (!c->built[k]) {
+        if (source_build(source, decimated, &c->pelvis[k], err, errsz) != 0) return NULL;
+        c->built[k] = 1;
+    }
+    return &c->pelvis[k];
+}
+
+void anat_pelves_free(anat_pelves *c)
+{
+    for (int k = 0; k < ANAT_SOURCE_VHF + 2; k++)
+        if (c->built[k]) pt_anatomy_pelvis_free(&c->pelvis[k]);
+    memset(c, 0, sizeof *c);
 }

@@ -16,8 +16,17 @@ int anat_source_from_name(const char *name);
 /* "gynecoid|android|anthropoid|platypelloid|vhf", for messages. */
 const char *anat_source_names(void);
 
-/* Builds the pelvis of a source (decimated: the VHF's 12k-triangle parts). Returns 0 or a
- * negative PT_E code with a message in err. */
-int anat_source_build(int source, int decimated, pt_pelvis *out, char *err, size_t errsz);
+/* The pelves one compile has built, one per source: a scene names its pelvis once for each
+ * bone it collides with and each tissue it grows, and each build measures and indexes the whole
+ * pelvis again (about 0.2 s for a procedural one). Zero-initialised; anat_pelves_free ends it. */
+typedef struct anat_pelves {
+    pt_pelvis pelvis[ANAT_SOURCE_VHF + 2]; /* the sources, then the decimated VHF */
+    unsigned char built[ANAT_SOURCE_VHF + 2];
+} anat_pelves;
+
+/* The pelvis of a source (decimated: the VHF's 12k-triangle parts), built on first use and
+ * owned by the cache; a failed build is not kept. Returns NULL with a message in err. */
+const pt_pelvis *anat_pelves_get(anat_pelves *c, int source, int decimated, char *err, size_t errsz);
+void anat_pelves_free(anat_pelves *c);
 
 #endif

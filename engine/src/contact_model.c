@@ -12,20 +12,20 @@
 #include <string.h>
 
 /* One bone of the pelvis a mesh entry names, or all four as one mesh, in the pelvis frame. */
-static int pelvis_mesh(const spec_contact_mesh *s, pt_trimesh *out, char *err, size_t errsz)
+static int pelvis_mesh(const spec_contact_mesh *s, anat_pelves *pelves, pt_trimesh *out, char *err, size_t errsz)
 {
-    pt_pelvis pv;
-    if (anat_source_build(s->pelvis_source, s->pelvis_decimated, &pv, err, errsz) != 0) return -1;
+    const pt_pelvis *pv = anat_pelves_get(pelves, s->pelvis_source, s->pelvis_decimated, err, errsz);
+    if (!pv) return -1;
     int lo = s->pelvis_bone == PT_CMESH_ALL_BONES ? 0 : s->pelvis_bone;
     int hi = s->pelvis_bone == PT_CMESH_ALL_BONES ? PTT_PELVIS_NBONE : s->pelvis_bone + 1;
     int nv = 0, nt = 0;
-    for (int b = lo; b < hi; b++) nv += pv.bone[b]->nvert, nt += pv.bone[b]->ntri;
+    for (int b = lo; b < hi; b++) nv += pv->bone[b]->nvert, nt += pv->bone[b]->ntri;
     double *v = malloc(sizeof(double) * 3 * (size_t)nv);
     int *t = malloc(sizeof(int) * 3 * (size_t)nt), rc = -1;
     if (v && t) {
         nv = nt = 0;
         for (int b = lo; b < hi; b++) {
-            const pt_trimesh *m = pv.bone[b];
+            const pt_trimesh *m = pv->bone[b];
             memcpy(v + 3 * nv, m->vert, sizeof(double) * 3 * (size_t)m->nvert);
             for (int i = 0; i < 3 * m->ntri; i++) t[3 * nt + i] = m->tri[i] + nv;
             nv += m->nvert;
@@ -37,11 +37,10 @@ static int pelvis_mesh(const spec_contact_mesh *s, pt_trimesh *out, char *err, s
     }
     free(v);
     free(t);
-    pt_anatomy_pelvis_free(&pv);
     return rc < 0 ? -1 : 0;
 }
 
-static int build_mesh(const spec_contact_mesh *s, pt_contact_mesh *cm, char *err, size_t errsz)
+static int build_mesh(const spec_contact_mesh *s, anat_pelves *pelves, pt_contact_mesh *cm, char *err, size_t errsz)
 {
     char inner[256] = "";
     int rc;
@@ -51,7 +50,7 @@ static int build_mesh(const spec_contact_mesh *s, pt_contact_mesh *cm, char *err
                                 s->funnel_n[1]);
         break;
     case PT_CMESH_GRID: rc = ptu_trimesh_grid(&cm->mesh, s->grid_n[0], s->grid_n[1], s->grid[0], s->grid[1]); break;
-    case PT_CMESH_PELVIS: rc = pelvis_mesh(s, &cm->mesh, inner, sizeof inner); break;
+    case PT_CMESH_PELVIS: rc = pelvis_mesh(s, pelves, &cm->mesh, inner, sizeof inner); break;
     default: rc = ptu_trimesh_load_obj(&cm->mesh, s->path, inner, sizeof inner); break;
     }
     if (rc < 0) {
@@ -88,7 +87,8 @@ static int wants_convex(const pt_model *m, const spec_contact *c, int b)
     return 0;
 }
 
-int contact_compile(const pt_model *m, const spec_contact *c, pt_contact_model **out, char *err, size_t errsz)
+int contact_compile(const pt_model *m, const spec_contact *c, anat_pelves *pelves, pt_contact_model **out, char *err,
+                    size_t errsz)
 {
     *out = NULL;
     if (!c->enabled) return 0;
@@ -105,7 +105,7 @@ int contact_compile(const pt_model *m, const spec_contact *c, pt_contact_model *
     if (!cm->mesh || !cm->convex_body || !cm->convex || !cm->pair_convex || !cm->pair_mesh || !cm->pair_merge) goto oom;
     for (int i = 0; i < c->nmesh; i++) {
         cm->mesh[i].body = pt_body_index(m, c->mesh[i].body);
-        if (build_mesh(&c->mesh[i], &cm->mesh[i], err, errsz) < 0) goto fail;
+        if (build_mesh(&c->mesh[i], pelves, &cm->mesh[i], err, errsz) < 0) goto fail;
         cm->nmesh++;
     }
     for (int b = 0; b < m->nbody; b++) {

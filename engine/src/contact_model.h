@@ -4,6 +4,7 @@
 #ifndef PARTUS_CONTACT_MODEL_H
 #define PARTUS_CONTACT_MODEL_H
 
+#include "anatomy_source.h"
 #include "contact_force.h"
 #include "contact_spec.h"
 
@@ -35,9 +36,11 @@ typedef struct pt_contact_model {
 #define PT_CONTACT_PAIR_STRIDE (1 + PT_MANIFOLD_MAX * PT_CONTACT_POINT_STRIDE)
 
 /* Builds the contact model for m from the spec's section into *out (NULL when the scenario has
- * none). Returns 0, or -1 with a message in err (a mesh file that does not load, a mesh on a
- * body with nothing to collide with, ...). */
-int contact_compile(const pt_model *m, const spec_contact *c, pt_contact_model **out, char *err, size_t errsz);
+ * none), taking the pelves its meshes name from the compile's cache. Returns 0, or -1 with a
+ * message in err (a mesh file that does not load, a mesh on a body with nothing to collide
+ * with, ...). */
+int contact_compile(const pt_model *m, const spec_contact *c, anat_pelves *pelves, pt_contact_model **out, char *err,
+                    size_t errsz);
 void contact_model_free(pt_contact_model *c);
 
 /* Sizes for the state table and the arena (0 without contact). */

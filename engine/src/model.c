@@ -198,11 +198,11 @@ pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
         l->end = s->load[i].end;
     }
 
-    if (contact_compile(m, &s->contact, &m->contact, err, errsz) < 0) {
-        pt_model_free(m);
-        return NULL;
-    }
-    if (tissue_compile(m, s->tissue, s->ntissue, &m->tissues, err, errsz) < 0) {
+    anat_pelves pelves = {0};
+    int built = contact_compile(m, &s->contact, &pelves, &m->contact, err, errsz) == 0 &&
+                tissue_compile(m, s->tissue, s->ntissue, &pelves, &m->tissues, err, errsz) == 0;
+    anat_pelves_free(&pelves);
+    if (!built) {
         pt_model_free(m);
         return NULL;
     }

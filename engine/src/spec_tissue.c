@@ -159,22 +159,22 @@ void spec_read_tissue(json_t *o, const char *path, spec_tissue *t, spec_errors *
 }
 
 /* The mesh and the generator's attachment nodes of an anatomy entry. */
-static int anatomy_mesh(const spec_tissue *t, pt_tetmesh *mesh, int **fixed, int *nfixed, char *err, size_t errsz)
+static int anatomy_mesh(const spec_tissue *t, anat_pelves *pelves, pt_tetmesh *mesh, int **fixed, int *nfixed,
+                        char *err, size_t errsz)
 {
-    pt_pelvis pv;
-    if (anat_source_build(t->anatomy_pelvis, t->anatomy_decimated, &pv, err, errsz) != 0) return -1;
-    int rc = pt_anatomy_tissue(&pv, t->anatomy_kind, t->anatomy_full, mesh, fixed, nfixed, err, errsz);
-    pt_anatomy_pelvis_free(&pv);
-    return rc;
+    const pt_pelvis *pv = anat_pelves_get(pelves, t->anatomy_pelvis, t->anatomy_decimated, err, errsz);
+    if (!pv) return -1;
+    return pt_anatomy_tissue(pv, t->anatomy_kind, t->anatomy_full, mesh, fixed, nfixed, err, errsz);
 }
 
-int tissue_build(const spec_tissue *t, pt_tetmesh *mesh, pt_tled_model *m, char *err, size_t errsz)
+int tissue_build(const spec_tissue *t, anat_pelves *pelves, pt_tetmesh *mesh, pt_tled_model *m, char *err,
+                 size_t errsz)
 {
     char msg[400];
     memset(m, 0, sizeof *m);
     memset(mesh, 0, sizeof *mesh);
     int *attached = NULL, nattached = 0, rc;
-    if (t->anatomy_kind >= 0) rc = anatomy_mesh(t, mesh, &attached, &nattached, msg, sizeof msg);
+    if (t->anatomy_kind >= 0) rc = anatomy_mesh(t, pelves, mesh, &attached, &nattached, msg, sizeof msg);
     else if (t->mesh_file[0]) rc = pt_mesh_load_tet(t->mesh_file, mesh, msg, sizeof msg);
     else rc = pt_mesh_box(mesh, t->box_lo, t->box_hi, t->cells[0], t->cells[1], t->cells[2], (ptt_split)t->split, msg,
                           sizeof msg);

@@ -25,6 +25,7 @@
 
 #include <jansson.h>
 
+#include "anatomy_source.h"
 #include "partus/tled.h"
 #include "spec_read.h"
 #include "partus/model.h"
@@ -60,8 +61,10 @@ typedef struct {
 /* Reads one tissue object at path (e.g. "tissues[0]"); problems go to e, each naming its path. */
 void spec_read_tissue(json_t *o, const char *path, spec_tissue *t, spec_errors *e);
 
-/* Loads or generates the mesh (building the pelvis an anatomy entry names) and compiles the
- * model (both owned by the caller afterwards). Returns 0, or -1 with a message naming the tissue. */
-int tissue_build(const spec_tissue *t, pt_tetmesh *mesh, pt_tled_model *m, char *err, size_t errsz);
+/* Loads or generates the mesh (taking the pelvis an anatomy entry names from pelves) and
+ * compiles the model (both owned by the caller afterwards). Returns 0, or -1 with a message
+ * naming the tissue. */
+int tissue_build(const spec_tissue *t, anat_pelves *pelves, pt_tetmesh *mesh, pt_tled_model *m, char *err,
+                 size_t errsz);
 
 #endif

@@ -39,8 +39,8 @@ static int resolve_bodies(const pt_model *m, const spec_tissue *s, pt_tissue *t,
     return 0;
 }
 
-int tissue_compile(const pt_model *m, const spec_tissue *s, int ntissue, pt_tissue_model **out, char *err,
-                   size_t errsz)
+int tissue_compile(const pt_model *m, const spec_tissue *s, int ntissue, anat_pelves *pelves, pt_tissue_model **out,
+                   char *err, size_t errsz)
 {
     *out = NULL;
     if (ntissue == 0) return 0;
@@ -53,7 +53,7 @@ int tissue_compile(const pt_model *m, const spec_tissue *s, int ntissue, pt_tiss
     for (int i = 0; i < ntissue; i++) {
         pt_tissue *t = &tm->tissue[i];
         snprintf(t->name, sizeof t->name, "%s", s[i].name);
-        if (resolve_bodies(m, &s[i], t, err, errsz) < 0 || tissue_build(&s[i], &t->mesh, &t->tled, err, errsz) < 0)
+        if (resolve_bodies(m, &s[i], t, err, errsz) < 0 || tissue_build(&s[i], pelves, &t->mesh, &t->tled, err, errsz) < 0)
             goto fail;
         tm->ntissue++;
         tissue_attach_resolve(m, t);

@@ -4,6 +4,7 @@
 #ifndef PARTUS_TISSUE_MODEL_H
 #define PARTUS_TISSUE_MODEL_H
 
+#include "anatomy_source.h"
 #include "contact_shape.h"
 #include "partus/model.h"
 #include "partus/tled.h"
@@ -39,10 +40,11 @@ typedef struct pt_tissue_model {
     int nnode, nelem, ncontact; /* totals */
 } pt_tissue_model;
 
-/* Builds every tissue of the spec for m (bodies already compiled). *out is NULL when there are
- * none. Returns 0, or -1 with a message naming the tissue. */
-int tissue_compile(const pt_model *m, const spec_tissue *t, int ntissue, pt_tissue_model **out, char *err,
-                   size_t errsz);
+/* Builds every tissue of the spec for m (bodies already compiled), taking the pelves they grow
+ * around from the compile's cache. *out is NULL when there are none. Returns 0, or -1 with a
+ * message naming the tissue. */
+int tissue_compile(const pt_model *m, const spec_tissue *t, int ntissue, anat_pelves *pelves, pt_tissue_model **out,
+                   char *err, size_t errsz);
 void tissue_model_free(pt_tissue_model *tm);
 
 /* Sizes for the state table and the arena (0 without tissues). */

@@ -1,12 +1,17 @@
 /* Cost of building the anatomy (once per model compile, never in a step): the fetal head and
  * trunk, the procedural pelvis for each Caldwell-Moloy preset, and the Visible Human Female pelvis
  * at both resolutions when the anatomy directory is present; the procedural pelvis is also given
- * as a ratio to the head, measured side by side. */
+ * as a ratio to the head, measured side by side. Then the whole compile of the default labour
+ * scene, which names its pelvis for four bones and the levator, as a ratio to one build of that
+ * pelvis: the pelvis is built once per compile, so the ratio stays near 2. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
 #include "partus/anatomy.h"
+#include "partus/model.h"
+#include "partus/spec.h"
 #include "trimesh.h"
 
 static double now_s(void)
@@ -54,6 +59,30 @@ int main(void)
         pt_anatomy_pelvis_free(&p);
     }
     printf("anatomy.pelvis_gynecoid_over_head %.1f\n", gyn / head);
+    /* The compile and the one pelvis alternated, the fastest of three each. */
+    const char *root = getenv("PARTUS_ROOT");
+    char path[1024];
+    snprintf(path, sizeof path, "%s/assets/scenarios/labour-lot.json", root ? root : ".");
+    pt_spec *spec = pt_spec_load(path, err, sizeof err);
+    if (!spec) return fprintf(stderr, "anatomy_bench: %s\n", err), 1;
+    double compile = INFINITY, pelvis = INFINITY;
+    for (int i = 0; i < 3; i++) {
+        t0 = now_s();
+        pt_model *model = pt_compile(spec, err, sizeof err);
+        if (!model) return fprintf(stderr, "anatomy_bench: %s\n", err), 1;
+        compile = fmin(compile, now_s() - t0);
+        pt_model_free(model);
+        pt_pelvimetry q;
+        pt_pelvimetry_preset(PTT_GYNECOID, &q);
+        pt_pelvis p;
+        t0 = now_s();
+        if (pt_anatomy_pelvis_procedural(&q, &p, err, sizeof err)) return fprintf(stderr, "anatomy_bench: %s\n", err), 1;
+        pelvis = fmin(pelvis, now_s() - t0);
+        pt_anatomy_pelvis_free(&p);
+    }
+    pt_spec_free(spec);
+    printf("anatomy.labour_compile_ms %.1f\n", 1000 * compile);
+    printf("anatomy.labour_compile_over_pelvis %.2f\n", compile / pelvis);
     char buf[1024];
     const char *dir = pt_anatomy_dir(getenv("PARTUS_ROOT"), buf, sizeof buf);
     for (int dec = 0; dir && dec < 2; dec++) {

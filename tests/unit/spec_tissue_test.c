@@ -37,7 +37,8 @@ static void anatomy_entry_builds(void)
     CHECK_MSG(ne == 0, "%s", buf);
     pt_tetmesh mesh;
     pt_tled_model m;
-    CHECK_MSG(tissue_build(&t, &mesh, &m, err, sizeof err) == 0, "%s", err);
+    anat_pelves pelves = {0};
+    CHECK_MSG(tissue_build(&t, &pelves, &mesh, &m, err, sizeof err) == 0, "%s", err);
     /* The generator directly, for the same pelvis: the same mesh and attachment nodes. */
     pt_pelvimetry p;
     pt_pelvis pv;
@@ -65,7 +66,7 @@ static void anatomy_entry_builds(void)
               " \"fix_plane\": {\"normal\": [0, 1, 0], \"offset_m\": -0.05}}",
               &t, buf, sizeof buf);
     CHECK_MSG(ne == 0, "%s", buf);
-    CHECK_MSG(tissue_build(&t, &mesh, &m, err, sizeof err) == 0, "%s", err);
+    CHECK_MSG(tissue_build(&t, &pelves, &mesh, &m, err, sizeof err) == 0, "%s", err);
     CHECK(below > 0);
     CHECK_EQ_INT(held(&m), nfixed + below - both);
     pt_tled_model_free(&m);
@@ -77,17 +78,18 @@ static void anatomy_entry_builds(void)
     ne = read("{\"name\": \"ligaments\", \"anatomy\": {\"kind\": \"sacrospinous\", \"resolution\": \"full\"}}", &t, buf,
               sizeof buf);
     CHECK_MSG(ne == 0, "%s", buf);
-    CHECK_MSG(tissue_build(&t, &mesh, &m, err, sizeof err) == 0, "%s", err);
+    CHECK_MSG(tissue_build(&t, &pelves, &mesh, &m, err, sizeof err) == 0, "%s", err);
     CHECK_EQ_INT(m.nelem, 8640);
     CHECK(held(&m) > 50);
     pt_tled_model_free(&m);
     pt_tetmesh_free(&mesh);
     ne = read("{\"name\": \"cervix\", \"anatomy\": {\"kind\": \"cervix\", \"pelvis\": \"platypelloid\"}}", &t, buf, sizeof buf);
     CHECK_MSG(ne == 0, "%s", buf);
-    CHECK_MSG(tissue_build(&t, &mesh, &m, err, sizeof err) == 0, "%s", err);
+    CHECK_MSG(tissue_build(&t, &pelves, &mesh, &m, err, sizeof err) == 0, "%s", err);
     CHECK_EQ_INT(m.nelem, 1920);
     pt_tled_model_free(&m);
     pt_tetmesh_free(&mesh);
+    anat_pelves_free(&pelves);
 }
 
 static void bad_entries_are_named(void)
@@ -129,12 +131,47 @@ static void missing_pelvis_fails_cleanly(void)
                  0);
     pt_tetmesh mesh;
     pt_tled_model m;
-    CHECK(tissue_build(&t, &mesh, &m, err, sizeof err) != 0);
+    anat_pelves pelves = {0};
+    CHECK(tissue_build(&t, &pelves, &mesh, &m, err, sizeof err) != 0);
     CHECK_MSG(strstr(err, "tissue 'floor': ") == err && strstr(err, "/nonexistent/anatomy") != NULL, "message: %s", err);
     CHECK(mesh.node == NULL && m.x0 == NULL);
+    anat_pelves_free(&pelves);
     if (saved) setenv("PARTUS_ANATOMY_DIR", saved, 1);
     else unsetenv("PARTUS_ANATOMY_DIR");
     free(saved);
 }
 
-CHECK_MAIN("spec_tissue", CASE(anatomy_entry_builds), CASE(bad_entries_are_named), CASE(missing_pelvis_fails_cleanly))
+/* One compile builds each pelvis once however many parts name it; a pelvis that failed to
+ * build is tried again and fails again, rather than standing in the cache half made. */
+static void a_pelvis_named_twice_is_built_once(void)
+{
+    char err[512];
+    anat_pelves pelves = {0};
+    const pt_pelvis *a = anat_pelves_get(&pelves, PTT_GYNECOID, 0, err, sizeof err);
+    CHECK_MSG(a != NULL, "%s", err);
+    const pt_trimesh *sacrum = a ? a->bone[PTT_SACRUM] : NULL;
+    CHECK(anat_pelves_get(&pelves, PTT_GYNECOID, 1, err, sizeof err) == a);
+    CHECK(a && a->bone[PTT_SACRUM] == sacrum);
+    const pt_pelvis *b = anat_pelves_get(&pelves, PTT_ANDROID, 0, err, sizeof err);
+    CHECK(b != NULL && b != a);
+    CHECK(a && b && a->measured.conjugate_m != b->measured.conjugate_m);
+    CHECK(anat_pelves_get(&pelves, -1, 0, err, sizeof err) == NULL);
+    CHECK_MSG(strstr(err, "unknown source") != NULL, "message: %s", err);
+
+    const char *old = getenv("PARTUS_ANATOMY_DIR");
+    char *saved = old ? strdup(old) : NULL;
+    setenv("PARTUS_ANATOMY_DIR", "/nonexistent/anatomy", 1);
+    for (int k = 0; k < 2; k++) {
+        err[0] = 0;
+        CHECK(anat_pelves_get(&pelves, ANAT_SOURCE_VHF, 0, err, sizeof err) == NULL);
+        CHECK_MSG(strstr(err, "/nonexistent/anatomy") != NULL, "try %d: %s", k, err);
+    }
+    if (saved) setenv("PARTUS_ANATOMY_DIR", saved, 1);
+    else unsetenv("PARTUS_ANATOMY_DIR");
+    free(saved);
+    anat_pelves_free(&pelves);
+    CHECK(pelves.built[PTT_GYNECOID] == 0 && pelves.pelvis[PTT_GYNECOID].bone[0] == NULL);
+}
+
+CHECK_MAIN("spec_tissue", CASE(anatomy_entry_builds), CASE(bad_entries_are_named), CASE(missing_pelvis_fails_cleanly),
+           CASE(a_pelvis_named_twice_is_built_once))

@@ -868,7 +868,8 @@ static void scenario_tissue(void)
     pt_tetmesh mesh;
     pt_tled_model m;
     char err[512];
-    CHECK_MSG(tissue_build(&t, &mesh, &m, err, sizeof err) == 0, "%s", err);
+    anat_pelves pelves = {0};
+    CHECK_MSG(tissue_build(&t, &pelves, &mesh, &m, err, sizeof err) == 0, "%s", err);
     CHECK_EQ_INT(m.nelem, 4 * 2 * 3 * 6);
     CHECK_NEAR(m.material.shear, 50000, 0);
     CHECK_NEAR(m.damping, 10, 0);
@@ -894,10 +895,11 @@ static void scenario_tissue(void)
     e = (spec_errors){buf, sizeof buf, 0, 0};
     spec_read_tissue(o, "tissues[2]", &t, &e);
     CHECK_EQ_INT(e.count, 0);
-    CHECK(tissue_build(&t, &mesh, &m, err, sizeof err) != 0);
+    CHECK(tissue_build(&t, &pelves, &mesh, &m, err, sizeof err) != 0);
     CHECK_MSG(strstr(err, "tissue 'cervix': /nonexistent/cervix.msh") != NULL, "message: %s", err);
     CHECK(m.x0 == NULL && mesh.node == NULL);
     json_decref(o);
+    anat_pelves_free(&pelves);
 }
 
 CHECK_MAIN("tled", CASE(compile_precomputes), CASE(rejects_bad_input), CASE(rigid_motion_is_force_free),
