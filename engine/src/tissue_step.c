@@ -140,7 +140,13 @@ static pt_tissue_body body_at(const pt_model *m, const pt_data *d, const pt_tiss
 
 /* Whether an element around the moved nodes (flagged in moved) has inverted (J <= min_jacobian)
  * at displacements u. Each element is tested once, though it may have several moved corners;
- * the list of them (in around) is built in order and tested on all threads. */
+ * the list of them (in around) is built in order and tested on all threads. An element with
+ * three corners held to bone is left out: a body that lies on the bone there presses its free
+ * corner onto the other three, and stopping the body cannot undo that, since the push that
+ * brought it there brings it back at the next step. Refused, such a step stalled a scene for
+ * good (the trunk on the levator's attachment to the Visible Human Female's pubis); let
+ * through, the flattened element pushes its corner back with the bounded force of its energy
+ * below a volume ratio of 0.2 (PTU_TLED_J_ISO). */
 static int around_inverted(const pt_tled_model *tl, const double *u, const unsigned char *moved,
                            unsigned char *checked, int *around)
 {
@@ -150,7 +156,11 @@ static int around_inverted(const pt_tled_model *tl, const double *u, const unsig
         if (!moved[i]) continue;
         for (int s = tl->slot_ptr[i]; s < tl->slot_ptr[i + 1]; s++) {
             int e = (tl->slot[s] / 3) % tl->nelem;
-            if (!checked[e]) checked[e] = 1, around[n++] = e;
+            if (checked[e]) continue;
+            checked[e] = 1;
+            int held = 0;
+            for (int c = 0; c < 4; c++) held += tl->dmask[tl->elem[c * tl->nelem + e]] == 7;
+            if (held < 3) around[n++] = e;
         }
     }
     int bad = 0;

@@ -12,7 +12,8 @@
  * unchanged, results are bit-identical on 1 and 2 threads, a snapshot resumes bit-identically,
  * a softer tissue set at run time lets the sphere sink deeper, a step that would invert an
  * element is rolled back without NaN, a sphere stopped while it crushed the block is pushed back
- * out by it, a failed tissue advance is undone by the step's backup, and a block left with
+ * out by it, a sphere on a bone plate flattens the element held there without stalling the
+ * scene, a failed tissue advance is undone by the step's backup, and a block left with
  * elements inverted recovers. */
 #include <math.h>
 #include <omp.h>
@@ -21,6 +22,7 @@
 #include "scene.h"
 #include "contact_tissue.h"
 #include "tissue_model.h"
+#include "tled_internal.h"
 
 static const double R = 0.03, MASS = 1.0, TOP = 0.04, G = 9.81;
 
@@ -369,8 +371,69 @@ static void a_block_left_inverted_recovers(void)
     pt_model_free(m);
 }
 
+/* A layer on bone: one small tetrahedron with three corners held on a bone plate, under a 1 cm
+ * sphere pushed onto the plate with 60 N, far more than the element can bear (its bulk modulus
+ * over its 8 mm^2 base is about 8 N). The plate's contact stops the sphere, whose surface then
+ * lies below the element's free corner's place: the projection presses that corner onto the
+ * other three and flattens the element, and no stopping of the sphere can undo it, since the
+ * push brings the sphere back at the next step. That step is let through: the sphere rests on
+ * the plate, which carries the push less the element's bounded force, and no step is refused.
+ * Refused as a crush, every step from the first contact on was refused: the scene stood still
+ * for good, as the trunk did on the levator's attachment to the Visible Human Female's pubis. */
+static void a_body_on_bone_flattens_the_tissue_held_there_without_stalling(void)
+{
+    char path[] = "/tmp/partus-layer-XXXXXX.inp";
+    int fd = mkstemps(path, 4);
+    CHECK(fd >= 0);
+    if (fd < 0) return;
+    FILE *f = fdopen(fd, "w");
+    fputs("*NODE\n1, -0.002, 0, -0.002\n2, 0, 0, 0.002\n3, 0.002, 0, -0.002\n4, 0, 0.004, 0\n"
+          "*ELEMENT, TYPE=C3D4\n1, 1, 2, 3, 4\n",
+          f);
+    fclose(f);
+    char json[2048];
+    snprintf(json, sizeof json,
+             "{\"name\": \"layer on bone\", \"time_step_s\": 0.001, \"gravity\": false,"
+             " \"bodies\": [{\"name\": \"bone\", \"mass_kg\": 1, \"fixed\": true, \"inertia_kg_m2\": [1, 1, 1]},"
+             "  {\"name\": \"ball\", \"mass_kg\": 0.1, \"linear_damping_ns_per_m\": 20,"
+             "   \"position_m\": [0, 0.0145, 0], \"shape\": {\"type\": \"sphere\", \"size_m\": [0.01, 0, 0]}}],"
+             " \"loads\": [{\"body\": \"ball\", \"force_n\": [0, -60, 0], \"start_s\": 0, \"end_s\": 10}],"
+             " \"contact\": {\"stiffness_n_per_m\": 100000, \"damping_ns_per_m\": 50, \"friction\": 0,"
+             "  \"meshes\": [{\"body\": \"bone\", \"grid\": {\"size_m\": [0.04, 0, 0.04], \"cells\": [2, 0, 2]}}],"
+             "  \"bodies\": [\"ball\"]},"
+             " \"tissues\": [{\"name\": \"layer\", \"mesh\": \"%s\", \"damping_per_s\": 60, \"target_dt_s\": 0.001,"
+             "  \"friction\": 0, \"contact_bodies\": [\"ball\"], \"fix_plane\": {\"normal\": [0, 1, 0], \"offset_m\": 0}}]}",
+             path);
+    pt_model *m = scene_compile(json);
+    remove(path);
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    const int ball = pt_body_index(m, "ball");
+    scene_run(m, d, 0.5);
+    const pt_tled_model *tl = &m->tissues->tissue[0].tled;
+    int held = 0;
+    for (int n = 0; n < tl->nnode; n++) held += tl->dmask[n] == 7;
+    const double *u = pt_tissue_displacement(m, d, 0);
+    double J = ptu_tled_element_J(tl, 0, u), bottom = d->body_pos[3 * ball + 1] - 0.01;
+    pt_tissue_status st;
+    CHECK_EQ_INT(pt_tissue_status_get(m, d, 0, &st), PT_OK);
+    printf("after 0.5 s under 60 N: %ld steps refused; the sphere's lowest point %.3f mm from the plate, the element "
+           "at volume ratio %.3f, its force on the sphere %.2f N\n",
+           (long)d->warnings, 1000 * bottom, J, st.force[1]);
+    CHECK_EQ_INT(held, 3);
+    CHECK_EQ_INT((int)d->warnings, 0);
+    CHECK(J < 0.01);
+    /* On the plate: 60 N into 100 kN/m is 0.6 mm, less what the element carries. */
+    CHECK(bottom < 0 && bottom > -0.0007);
+    CHECK(st.force[1] > 0 && st.force[1] < 20);
+    CHECK(fabs(d->body_vel[3 * ball + 1]) < 1e-3);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
 CHECK_MAIN("tissue_scene", CASE(rests_on_the_tissue_like_the_second_method), CASE(mass_scaling_keeps_the_rest),
            CASE(threads_snapshot_and_runtime_material), CASE(an_inverting_step_is_rolled_back),
            CASE(a_sphere_stopped_by_a_crushing_push_is_pushed_back_out),
+           CASE(a_body_on_bone_flattens_the_tissue_held_there_without_stalling),
            CASE(a_failed_tissue_advance_is_restored_by_the_step),
            CASE(a_block_left_inverted_recovers), CASE(a_stiffening_block_keeps_a_stable_substep))
