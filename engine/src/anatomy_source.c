@@ -1,6 +1,7 @@
 /* Pelvis sources by name, for the scenario readers. */
 #include "anatomy_source.h"
 
+#include <stdio.h>
 #include <string.h>
 
 #include "fail.h"
@@ -14,14 +15,25 @@ int anat_source_from_name(const char *name)
 
 const char *anat_source_names(void) { return "gynecoid, android, anthropoid, platypelloid or vhf"; }
 
-static int source_build(int source, int decimated, pt_pelvis *out, char *err, size_t errsz)
+const char *anat_dir_for(const char *data_dir, char *buf, size_t bufsz)
+{
+    if (data_dir && data_dir[0]) {
+        char root[1024];
+        snprintf(root, sizeof root, "%s/../..", data_dir);
+        if (pt_anatomy_dir(root, buf, bufsz)) return buf;
+    }
+    return pt_anatomy_dir(NULL, buf, bufsz);
+}
+
+static int source_build(const char *data_dir, int source, int decimated, pt_pelvis *out, char *err, size_t errsz)
 {
     if (source == ANAT_SOURCE_VHF) {
         char dir[1024];
-        if (!pt_anatomy_dir(NULL, dir, sizeof dir)) {
+        if (!anat_dir_for(data_dir, dir, sizeof dir)) {
             memset(out, 0, sizeof *out);
             return ptu_fail(err, errsz, PT_ENOENT,
-                            "pelvis 'vhf': no anatomy directory (set PARTUS_ANATOMY_DIR to the Visible Human Female pelvis)");
+                            "pelvis 'vhf': no anatomy directory (make fetch-anatomy, or set PARTUS_ANATOMY_DIR "
+                            "to the Visible Human Female pelvis)");
         }
         return pt_anatomy_pelvis_vhf(dir, decimated, out, err, errsz);
     }
@@ -42,7 +54,7 @@ const pt_pelvis *anat_pelves_get(anat_pelves *c, int source, int decimated, char
     /* Only the VHF pelvis has a decimated version; the procedural ones ignore the flag. */
     int k = source == ANAT_SOURCE_VHF && decimated ? ANAT_SOURCE_VHF + 1 : source;
     if (!c->built[k]) {
-        if (source_build(source, decimated, &c->pelvis[k], err, errsz) != 0) return NULL;
+        if (source_build(c->data_dir, source, decimated, &c->pelvis[k], err, errsz) != 0) return NULL;
         c->built[k] = 1;
     }
     return &c->pelvis[k];
@@ -52,5 +64,6 @@ void anat_pelves_free(anat_pelves *c)
 {
     for (int k = 0; k < ANAT_SOURCE_VHF + 2; k++)
         if (c->built[k]) pt_anatomy_pelvis_free(&c->pelvis[k]);
-    memset(c, 0, sizeof *c);
+    memset(c->pelvis, 0, sizeof c->pelvis);
+    memset(c->built, 0, sizeof c->built);
 }

@@ -16,10 +16,16 @@ int anat_source_from_name(const char *name);
 /* "gynecoid|android|anthropoid|platypelloid|vhf", for messages. */
 const char *anat_source_names(void);
 
+/* The anatomy directory for a scenario whose data directory is data_dir (assets/data beside its
+ * assets/scenarios): pt_anatomy_dir of the repository that holds it, else of the working
+ * directory; NULL when neither has one. */
+const char *anat_dir_for(const char *data_dir, char *buf, size_t bufsz);
+
 /* The pelves one compile has built, one per source: a scene names its pelvis once for each
  * bone it collides with and each tissue it grows, and each build measures and indexes the whole
  * pelvis again (about 0.2 s for a procedural one). Zero-initialised; anat_pelves_free ends it. */
 typedef struct anat_pelves {
+    const char *data_dir; /* the scenario's data directory (NULL: the working directory's) */
     pt_pelvis pelvis[ANAT_SOURCE_VHF + 2]; /* the sources, then the decimated VHF */
     unsigned char built[ANAT_SOURCE_VHF + 2];
 } anat_pelves;

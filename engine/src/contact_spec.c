@@ -49,7 +49,7 @@ static void read_obj_path(json_t *o, const char *path, const char *data_dir, spe
                     m->path, data_dir);
 }
 
-static void read_pelvis(json_t *pv, const char *path, spec_contact_mesh *m, spec_errors *e)
+static void read_pelvis(json_t *pv, const char *path, const char *data_dir, spec_contact_mesh *m, spec_errors *e)
 {
     if (!spec_expect_object(pv, path, e)) return;
     spec_unknown_keys(pv, path, pelvis_keys, e);
@@ -59,8 +59,9 @@ static void read_pelvis(json_t *pv, const char *path, spec_contact_mesh *m, spec
         m->pelvis_source = anat_source_from_name(src);
         char dir[1024];
         if (m->pelvis_source < 0) spec_errorf(e, p, "'%s' is not a pelvis; use %s", src, anat_source_names());
-        else if (m->pelvis_source == ANAT_SOURCE_VHF && !pt_anatomy_dir(NULL, dir, sizeof dir))
-            spec_errorf(e, p, "no anatomy directory for 'vhf' (set PARTUS_ANATOMY_DIR to the Visible Human Female pelvis)");
+        else if (m->pelvis_source == ANAT_SOURCE_VHF && !anat_dir_for(data_dir, dir, sizeof dir))
+            spec_errorf(e, p, "no anatomy directory for 'vhf' (make fetch-anatomy, or set PARTUS_ANATOMY_DIR to the "
+                              "Visible Human Female pelvis)");
     }
     spec_path_key(p, sizeof p, path, "bone");
     m->pelvis_bone = -1;
@@ -112,7 +113,7 @@ static void read_mesh(json_t *o, const char *path, const char *data_dir, spec_co
     if (pv) {
         m->kind = PT_CMESH_PELVIS;
         spec_path_key(p, sizeof p, path, "pelvis");
-        read_pelvis(pv, p, m, e);
+        read_pelvis(pv, p, data_dir, m, e);
     } else if (fun) {
         m->kind = PT_CMESH_FUNNEL;
         spec_path_key(p, sizeof p, path, "funnel");

@@ -198,7 +198,7 @@ pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
         l->end = s->load[i].end;
     }
 
-    anat_pelves pelves = {0};
+    anat_pelves pelves = {.data_dir = s->data_dir};
     int built = contact_compile(m, &s->contact, &pelves, &m->contact, err, errsz) == 0 &&
                 tissue_compile(m, s->tissue, s->ntissue, &pelves, &m->tissues, err, errsz) == 0;
     anat_pelves_free(&pelves);

@@ -21,6 +21,9 @@
 #   labour.fetal_axis_full.wall_to_head_born_s
 #   labour.fetal_axis_full.substeps_per_step  the levator's substeps over the scene's steps
 #   labour.fetal_axis_full.warnings           refused steps (0 expected)
+#   labour.vhf.rtf                 labour-lot-vhf (the default scene in the Visible Human Female
+#                                  pelvis, coarse) over its first 200 s, when the anatomy is there
+#   labour.vhf.head_born_s, labour.vhf.delivered_s, labour.vhf.warnings
 set -euo pipefail
 build=${PARTUS_BUILD:-$PWD/build}
 root=${PARTUS_ROOT:-$PWD}
@@ -78,3 +81,19 @@ print("labour.fetal_axis_full.wall_to_head_born_s", born[0] / rtf if born and rt
 print("labour.fetal_axis_full.substeps_per_step", s["tissues"][0]["substeps"] / s["steps"])
 print("labour.fetal_axis_full.warnings", s["warnings"])
 PY
+if "$build/partus" check "$root/assets/scenarios/labour-lot-vhf.json" >/dev/null 2>&1; then
+  PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "$root/assets/scenarios/labour-lot-vhf.json" --duration 200 \
+    --out "$dir/v" >/dev/null
+  /usr/bin/python3 - "$dir/v/events.json" "$dir/v/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[2]))
+ev = json.load(open(sys.argv[1]))["events"]
+first = lambda name: next((x["time_s"] for x in ev if x["event"] == name), -1)
+print("labour.vhf.rtf", s["real_time_factor"])
+print("labour.vhf.head_born_s", first("head born"))
+print("labour.vhf.delivered_s", first("expulsion"))
+print("labour.vhf.warnings", s["warnings"])
+PY
+else
+  echo "labour_bench: no Visible Human Female mirror, labour.vhf.* skipped" >&2
+fi

@@ -17,6 +17,18 @@ bad=""
 for f in assets/scenarios/*.json; do "$partus" check "$f" >/dev/null 2>&1 || bad="$bad $f"; done
 if [ -z "$bad" ]; then pass shipped_scenarios_are_valid; else fail shipped_scenarios_are_valid "$bad"; fi
 
+# run: a scenario on the Visible Human Female pelvis finds the anatomy beside its repository
+# from any working directory (skipped, with a note, without a mirror of it)
+if [ -d assets/anatomy/vhf ] || [ -d ../shared/anatomy/vhf-pelvis ]; then
+  out=$(cd "$tmp" && env -u PARTUS_ANATOMY_DIR "$partus" run "$PARTUS_ROOT/assets/scenarios/labour-lot-vhf.json" \
+        --duration 0.01 --out "$tmp/vhf" 2>&1); rc=$?
+  if [ $rc -eq 0 ] && [ -s "$tmp/vhf/metrics.csv" ]; then pass vhf_scene_runs_from_any_directory
+  else fail vhf_scene_runs_from_any_directory "rc=$rc $out"; fi
+else
+  echo "note: no Visible Human Female mirror, vhf_scene_runs_from_any_directory skipped"
+  pass vhf_scene_runs_from_any_directory
+fi
+
 # check: every problem of a broken file at once, non-zero exit
 cat >"$tmp/bad.json" <<'JSON'
 {"time_step_s": -1, "bodies": [{"name": "trunk", "mass_kg": 1e9, "inertia_kg_m2": [1, 1, 1]}],

@@ -3,7 +3,9 @@
 that carries collision meshes (the pelvis's hip bones, the sacrum, the coccyx) and none for the
 fetus; each URL serves an OBJ document in the body's frame whose vertex and face counts are the
 scene's meshes (checked against `partus anatomy`'s export of the same gynecoid pelvis, a second
-path to the same bones), and wrong URLs get a 404 that says what is missing."""
+path to the same bones), and wrong URLs get a 404 that says what is missing. The scene in the
+Visible Human Female pelvis serves that pelvis's bones the same way, read from the anatomy
+directory at run time (skipped, with a note, without a mirror of it)."""
 import asyncio
 import os
 import subprocess
@@ -23,10 +25,10 @@ def obj_counts(text):
     return v, f
 
 
-def anatomy_counts():
-    """Vertex and face counts of the gynecoid bones from partus anatomy's OBJ export."""
+def anatomy_counts(*pelvis):
+    """Vertex and face counts of a pelvis's bones from partus anatomy's OBJ export."""
     out = tempfile.mkdtemp(prefix="partus-anatomy-")
-    subprocess.run([os.path.join(BUILD, "partus"), "anatomy", "--pelvis", "gynecoid", "--out", out],
+    subprocess.run([os.path.join(BUILD, "partus"), "anatomy", "--pelvis", *(pelvis or ("gynecoid",)), "--out", out],
                    check=True, capture_output=True, timeout=120)
     counts = {}
     for name in os.listdir(out):
@@ -64,6 +66,28 @@ async def bones_are_served_as_obj():
         await still_answers(d)
 
 
+async def the_visible_human_female_bones_are_served():
+    root = os.environ.get("PARTUS_ROOT", ".")
+    if not any(os.path.isdir(os.path.join(root, p)) for p in ("assets/anatomy/vhf", "../shared/anatomy/vhf-pelvis")):
+        print("note: no Visible Human Female mirror, skipped")
+        return
+    with Daemon(scenario="labour-lot-vhf.json") as d:
+        c = await Client.connect(d.url(role="viewer"))
+        await c.ok("subscribe", {"session": 1})
+        await c.wait_for(lambda: c.scene() is not None, what="scene")
+        bodies = {b["name"]: b for b in c.scene()["bodies"]}
+        bones = anatomy_counts("vhf", "--decimated")
+        want = {"pelvis": ["hip_bone_L", "hip_bone_R"], "sacrum": ["sacrum"], "coccyx": ["coccyx"]}
+        for body, parts in want.items():
+            status, text = d.http(bodies[body]["mesh_url"])
+            got = obj_counts(text)
+            expect = tuple(sum(bones[p][k] for p in parts) for k in (0, 1))
+            assert status == 200 and got == expect, (body, status, got, expect, sorted(bones))
+        assert sum(bones[p][1] for parts in want.values() for p in parts) > 10000, bones
+        await c.close()
+        await still_answers(d)
+
+
 def chord(size, q, n):
     """Chord through the centre along unit n of the ellipsoid with semi-axes size turned by q."""
     x, y, z, w = q
@@ -95,4 +119,5 @@ async def the_head_is_drawn_as_its_turned_ellipsoid():
 
 
 if __name__ == "__main__":
-    run_cases("server_body_mesh", [bones_are_served_as_obj, the_head_is_drawn_as_its_turned_ellipsoid])
+    run_cases("server_body_mesh", [bones_are_served_as_obj, the_visible_human_female_bones_are_served,
+                                   the_head_is_drawn_as_its_turned_ellipsoid])

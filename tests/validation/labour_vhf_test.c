@@ -1,0 +1,107 @@
+/* The default labour scene in the Visible Human Female pelvis (assets/scenarios/labour-lot-vhf.json;
+ * skipped, with a note, when no mirror of it is configured). The scenario places the mobile
+ * sacrum and coccyx at this pelvis's own joints and its interspinous plane at its spines: the
+ * first case checks those numbers against the pelvis as Partus measures it, so that the file
+ * cannot drift from the anatomy. The second runs the scene to the delivery: the head descends,
+ * engages and flexes, is born, and the trunk follows, as in the procedural pelvis (the thesis's
+ * default LOT delivers, 4.7), with no step refused. The levator's largest stretch, 4.6 as the
+ * trunk passes the pubis, is above the 3.26 that Lien et al. (2004) give for its most
+ * stretched part in a real birth; the bound of 6 catches a levator torn apart, not that. A
+ * refused step used to stall this scene for good from 105.5 s, when the trunk came to lie on
+ * the levator's attachment to the pubis (tissue_scene_test.c has the case on its own). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "partus/anatomy.h"
+#include "scene.h"
+
+#define SCENE "assets/scenarios/labour-lot-vhf.json"
+
+static int have_mirror(void)
+{
+    char buf[1024], p[1200];
+    const char *dir = pt_anatomy_dir(getenv("PARTUS_ROOT"), buf, sizeof buf);
+    snprintf(p, sizeof p, "%s/VH_F_sacrum_12k.obj", dir ? dir : "");
+    if (dir && access(p, R_OK) == 0) return 1;
+    printf("note: no Visible Human Female mirror (PARTUS_ANATOMY_DIR), skipped\n");
+    return 0;
+}
+
+static double dist(const double *a, pt_vec3 b)
+{
+    return sqrt((a[0] - b.x) * (a[0] - b.x) + (a[1] - b.y) * (a[1] - b.y) + (a[2] - b.z) * (a[2] - b.z));
+}
+
+static void the_scene_sits_on_the_pelvis_it_names(void)
+{
+    if (!have_mirror()) return;
+    pt_model *m = scene_file(SCENE);
+    pt_pelvis pv;
+    char err[512];
+    int rc = pt_anatomy_pelvis_vhf(NULL, 1, &pv, err, sizeof err);
+    CHECK_MSG(rc == 0, "%s", err);
+    if (!m || rc != 0) {
+        pt_model_free(m);
+        return;
+    }
+    int sacrum = pt_body_index(m, "sacrum"), coccyx = pt_body_index(m, "coccyx");
+    double si = dist(&m->body_pos0[3 * sacrum], pv.sacroiliac.origin);
+    double sc = dist(&m->body_pos0[3 * coccyx], pv.sacrococcygeal.origin);
+    double spines = m->spines_y - 0.5 * (pv.lm.spine_l.y + pv.lm.spine_r.y);
+    printf("sacrum %.2f mm from the sacroiliac axis, coccyx %.2f mm from the sacrococcygeal joint, interspinous plane "
+           "%.2f mm off the spines\n",
+           1000 * si, 1000 * sc, 1000 * spines);
+    CHECK(si < 2e-4);
+    CHECK(sc < 2e-4);
+    CHECK(fabs(spines) < 2e-4);
+    /* the sacrococcygeal bushing's anchor on the sacrum is the coccyx's place */
+    int k = -1;
+    for (int b = 0; b < m->nbushing; b++)
+        if (strcmp(m->bushing_name[b], "sacrococcygeal") == 0) k = b;
+    CHECK(k >= 0);
+    if (k >= 0) {
+        const double *a = &m->bushing_parent_pos[3 * k], *s = &m->body_pos0[3 * sacrum];
+        double at[3] = {s[0] + a[0], s[1] + a[1], s[2] + a[2]};
+        CHECK(dist(at, pv.sacrococcygeal.origin) < 2e-4);
+    }
+    pt_tissue_info ti;
+    CHECK_EQ_INT(pt_tissue_get(m, 0, &ti), PT_OK);
+    CHECK_EQ_INT(ti.nelem, 2112);
+    pt_anatomy_pelvis_free(&pv);
+    pt_model_free(m);
+}
+
+static void the_head_is_born_and_the_trunk_delivered(void)
+{
+    if (!have_mirror()) return;
+    pt_model *m = scene_file(SCENE);
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    long n = (long)(240 / m->dt + 0.5);
+    double stretch = 0;
+    for (long i = 0; i < n && pt_event_time(m, d, PT_EV_EXPULSION) < 0; i++) {
+        pt_step(m, d);
+        if (i % 100 == 0) stretch = fmax(stretch, pt_tissue_max_stretch(m, d, 0, NULL));
+    }
+    const int order[] = {PT_EV_DESCENT, PT_EV_ENGAGEMENT, PT_EV_FLEXION, PT_EV_HEAD_BORN, PT_EV_EXPULSION};
+    printf("labour-lot-vhf:");
+    for (size_t k = 0; k < sizeof order / sizeof order[0]; k++)
+        printf(" %s %.1f s", pt_event_name(order[k]), pt_event_time(m, d, order[k]));
+    printf("; largest levator stretch %.2f; %ld steps refused\n", stretch, (long)d->warnings);
+    for (size_t k = 0; k < sizeof order / sizeof order[0]; k++) {
+        CHECK_MSG(pt_event_time(m, d, order[k]) >= 0, "no %s", pt_event_name(order[k]));
+        if (k > 0)
+            CHECK_MSG(pt_event_time(m, d, order[k]) > pt_event_time(m, d, order[k - 1]), "%s before %s",
+                      pt_event_name(order[k]), pt_event_name(order[k - 1]));
+    }
+    CHECK(pt_event_time(m, d, PT_EV_ARREST) < 0);
+    CHECK_EQ_INT((int)d->warnings, 0);
+    CHECK(stretch > 1.5 && stretch < 6);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
+CHECK_MAIN("labour_vhf", CASE(the_scene_sits_on_the_pelvis_it_names), CASE(the_head_is_born_and_the_trunk_delivered))
