@@ -12,14 +12,25 @@ fail() { echo "FAIL cli/$1: $2"; }
 if out=$("$partus" check assets/scenarios/neck-bench.json 2>&1) && [[ $out == *"ok (2 bodies, 1 bushings"* ]]; then
   pass check_valid; else fail check_valid "$out"; fi
 
-# check: every scenario and sweep the project ships is valid
+# The Visible Human Female pelvis is not part of the repository: scenarios on it need a mirror.
+have_vhf() { [ -n "${PARTUS_ANATOMY_DIR:-}" ] || [ -d assets/anatomy/vhf ] || [ -d ../shared/anatomy/vhf-pelvis ]; }
+
+# check: every scenario and sweep the project ships is valid (those on the Visible Human Female
+# pelvis only where a mirror of it is configured; without one they must say that it is missing)
 bad=""
-for f in assets/scenarios/*.json; do "$partus" check "$f" >/dev/null 2>&1 || bad="$bad $f"; done
+for f in assets/scenarios/*.json; do
+  out=$("$partus" check "$f" 2>&1) && continue
+  if ! have_vhf && grep -q '"vhf"' "$f" && [[ $out == *"no anatomy directory for 'vhf'"* ]]; then
+    echo "note: no Visible Human Female mirror, $f not checked"
+  else
+    bad="$bad $f"
+  fi
+done
 if [ -z "$bad" ]; then pass shipped_scenarios_are_valid; else fail shipped_scenarios_are_valid "$bad"; fi
 
 # run: a scenario on the Visible Human Female pelvis finds the anatomy beside its repository
 # from any working directory (skipped, with a note, without a mirror of it)
-if [ -d assets/anatomy/vhf ] || [ -d ../shared/anatomy/vhf-pelvis ]; then
+if have_vhf; then
   out=$(cd "$tmp" && env -u PARTUS_ANATOMY_DIR "$partus" run "$PARTUS_ROOT/assets/scenarios/labour-lot-vhf.json" \
         --duration 0.01 --out "$tmp/vhf" 2>&1); rc=$?
   if [ $rc -eq 0 ] && [ -s "$tmp/vhf/metrics.csv" ]; then pass vhf_scene_runs_from_any_directory
