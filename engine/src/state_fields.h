@@ -13,7 +13,8 @@
 #define PT_STATE_SCALARS(X) \
     X(double, time, 1)      \
     X(int64_t, nstep, 1)    \
-    X(int64_t, warnings, 1)
+    X(int64_t, warnings, 1)         \
+    X(int64_t, crush_refused, 1)
 
 #define PT_STATE_ARRAYS(X)                          \
     X(double, body_pos, 3 * m->nbody)               \

@@ -101,12 +101,19 @@ void pt_step(const pt_model *m, pt_data *d)
     tissue_couple(&s);
     double *pose0 = tissue_poses_before(m, d);
     int ok = rigid_system_solve(&s) == 0 && state_is_finite(m, d);
-    int tissue_ok = !ok || tissue_advance(m, d, pose0, 1) == 0;
+    /* A crush that comes back within a few steps of being refused, after the bodies were stopped
+     * and the tissue relaxed against them, is a push the tissue cannot hold off: pinched against
+     * bone, it yields. Refused at every step, it stood the scene still for good. A push that
+     * crushes tissue free of bone is still refused, so that a blow into a block stops the body. */
+    int yielding = d->crush_refused > 0 && d->nstep - d->crush_refused < TISSUE_YIELD_STEPS;
+    int tissue_rc = ok ? tissue_advance(m, d, pose0, yielding ? TISSUE_CONTACT_YIELDING : TISSUE_CONTACT) : 0;
+    int tissue_ok = tissue_rc == 0;
 
     if (!ok || !tissue_ok) {
-        /* numerical blow-up: keep the last good state and count it */
+        /* numerical blow-up or a crush: keep the last good state and count it */
         pt_state_load(m, d, backup);
         d->warnings++;
+        if (tissue_rc == TISSUE_CRUSHED) d->crush_refused = d->nstep + 1;
     }
     if (!tissue_ok) {
         /* The same motion would invert the tissue again: it and the bodies pressing on it stop,

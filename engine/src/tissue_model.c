@@ -111,6 +111,6 @@ size_t tissue_arena_bytes(const pt_model *m)
      * checked and its index in the list of those to check; the start-of-step poses; and the
      * frequency estimate's 15 doubles per node, taken and released before the rest */
     if (!m->tissues) return 0;
-    return (21 * sizeof(double) + sizeof(int) + 1 + sizeof(pt_wrench)) * tissue_node_len(m) +
+    return (24 * sizeof(double) + sizeof(int) + 1 + sizeof(pt_wrench)) * tissue_node_len(m) +
            (1 + sizeof(int)) * tissue_elem_len(m) + 7 * sizeof(double) * (size_t)m->nbody + 512;
 }

@@ -146,9 +146,12 @@ static pt_tissue_body body_at(const pt_model *m, const pt_data *d, const pt_tiss
  * brought it there brings it back at the next step. Refused, such a step stalled a scene for
  * good (the trunk on the levator's attachment to the Visible Human Female's pubis); let
  * through, the flattened element pushes its corner back with the bounded force of its energy
- * below a volume ratio of 0.2 (PTU_TLED_J_ISO). */
-static int around_inverted(const pt_tled_model *tl, const double *u, const unsigned char *moved,
-                           unsigned char *checked, int *around)
+ * below a volume ratio of 0.2 (PTU_TLED_J_ISO). An element already flattened at u0, the start
+ * of the step, is not counted: this step did not crush it. With yield (a crush was refused a
+ * moment ago and has come back: step.c) elements with any corner held to bone are left out
+ * too, since the same holds for tissue pinched between a body and the bone. */
+static int around_inverted(const pt_tled_model *tl, const double *u, const double *u0, int yield,
+                           const unsigned char *moved, unsigned char *checked, int *around)
 {
     memset(checked, 0, (size_t)tl->nelem);
     int n = 0;
@@ -160,12 +163,14 @@ static int around_inverted(const pt_tled_model *tl, const double *u, const unsig
             checked[e] = 1;
             int held = 0;
             for (int c = 0; c < 4; c++) held += tl->dmask[tl->elem[c * tl->nelem + e]] == 7;
-            if (held < 3) around[n++] = e;
+            if (held < 3 && !(yield && held > 0)) around[n++] = e;
         }
     }
     int bad = 0;
 #pragma omp parallel for reduction(| : bad) schedule(static) if (n >= TISSUE_PARALLEL_MIN_CHECKS)
-    for (int k = 0; k < n; k++) bad |= !(ptu_tled_element_J(tl, around[k], u) > tl->min_jacobian);
+    for (int k = 0; k < n; k++)
+        bad |= !(ptu_tled_element_J(tl, around[k], u) > tl->min_jacobian) &&
+               ptu_tled_element_J(tl, around[k], u0) > tl->min_jacobian;
     return bad;
 }
 
@@ -174,6 +179,8 @@ static int around_inverted(const pt_tled_model *tl, const double *u, const unsig
 typedef struct {
     int *around;
     unsigned char *checked;
+    double *u0; /* the displacements at the start of the step */
+    int yield;  /* elements held to bone may be crushed */
     pt_tissue_project_work nodes;
 } projection_work;
 
@@ -184,6 +191,8 @@ static projection_work take_projection_work(pt_data *d, const pt_tled_model *tl)
     w.around = arena_take(d, sizeof(int) * (size_t)tl->nelem);
     w.nodes.projected = arena_take(d, (size_t)tl->nnode);
     w.nodes.reaction = arena_take(d, sizeof(pt_wrench) * (size_t)tl->nnode);
+    w.u0 = arena_take(d, 3 * sizeof(double) * (size_t)tl->nnode);
+    w.yield = 0;
     return w;
 }
 
@@ -216,7 +225,7 @@ static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_t
             moment = ptu_v3_madd(moment, ptu_v3_add(ptu_v3_load(tl->x0 + 3 * i), ptu_v3_load(u + 3 * i)), tl->mass[i]);
         }
         /* once every moved node is in place */
-        if (!bad) bad = around_inverted(tl, u, projected, work->checked, work->around);
+        if (!bad) bad = around_inverted(tl, u, work->u0, work->yield, projected, work->checked, work->around);
         if (last && mass > 0) {
             c[6] = mass;
             ptu_v3_store(c + 7, ptu_v3_scale(moment, 1.0 / mass));
@@ -238,7 +247,7 @@ void tissue_stop(const pt_model *m, pt_data *d)
     }
 }
 
-int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_contact)
+int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int contact)
 {
     const pt_tissue_model *tm = m->tissues;
     if (!tm) return 0;
@@ -250,7 +259,7 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
         size_t n3 = 3 * (size_t)t->node_adr;
         double *clock = d->tissue_clock + (size_t)i * PT_TISSUE_CLOCK_STRIDE;
         if (follow_stiffening(m, d, t, &tl, clock) != 0) {
-            bad = 1;
+            bad = -1;
             break;
         }
         pt_tled_state st = {d->tissue_u + n3, d->tissue_u_prev + n3, d->tissue_f_ext + n3, clock[0], clock[1], 1.0,
@@ -262,10 +271,14 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
         memset(&d->tissue_contact[(size_t)t->contact_adr * PT_TISSUE_CONTACT_STRIDE], 0,
                sizeof(double) * PT_TISSUE_CONTACT_STRIDE * (size_t)t->nbody);
         projection_work work = {0};
-        if (t->nbody) work = take_projection_work(d, &tl);
+        if (t->nbody) {
+            work = take_projection_work(d, &tl);
+            memcpy(work.u0, d->tissue_u + n3, 3 * sizeof(double) * (size_t)tl.nnode);
+            work.yield = contact == TISSUE_CONTACT_YIELDING;
+        }
         for (int k = 1; k <= nsub && !bad; k++) {
-            bad = pt_tled_advance(&tl, &st, &w, hs) != 0;
-            if (!bad && t->nbody && with_contact)
+            bad = pt_tled_advance(&tl, &st, &w, hs) != 0 ? -1 : 0;
+            if (!bad && t->nbody && contact)
                 bad = project(m, d, t, &tl, d->param[t->param_adr + PT_TP_FRICTION], pose0, (double)k / nsub, hs,
                         1.0 / nsub, k == nsub, &work);
         }
@@ -276,5 +289,5 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_
         arena_release(d, mark);
     }
     arena_release(d, mark);
-    return bad ? -1 : 0;
+    return bad;
 }

@@ -15,11 +15,20 @@ void tissue_couple(rigid_system *s);
 /* Saves the body poses before the rigid solve (arena); tissue_advance interpolates from them. */
 double *tissue_poses_before(const pt_model *m, pt_data *d);
 
+/* How tissue_advance treats the bodies: not at all; projecting the nodes out of them, where a
+ * projection that crushes an element (to a volume ratio of min_jacobian or below) fails the
+ * advance; or the same, except that elements with a corner held to bone may be crushed. */
+enum { TISSUE_NO_CONTACT = 0, TISSUE_CONTACT = 1, TISSUE_CONTACT_YIELDING = 2 };
+#define TISSUE_CRUSHED 1
+/* Steps after a refused crush in which the tissue held to bone yields (step.c). */
+#define TISSUE_YIELD_STEPS 10
+
 /* Advances every tissue over the step m->dt that the bodies have just taken from pose0 (as
- * saved above; NULL: bodies standing where they are), projecting its nodes out of them when
- * with_contact. Returns 0, or -1 when an element inverted or a value blew up (the caller rolls
- * the whole step back). No allocation. */
-int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int with_contact);
+ * saved above; NULL: bodies standing where they are), treating the bodies as contact says.
+ * Returns 0, TISSUE_CRUSHED when a projection crushed an element that was not crushed at the
+ * start of the step, or -1 when a value blew up (for either, the caller rolls the whole step
+ * back). No allocation. */
+int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int contact);
 
 /* Stops (zero velocity) every tissue node and every body a tissue touches: the recovery after a
  * rolled-back step. */

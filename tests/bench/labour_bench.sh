@@ -24,6 +24,7 @@
 #   labour.vhf.rtf                 labour-lot-vhf (the default scene in the Visible Human Female
 #                                  pelvis, coarse) over its first 200 s, when the anatomy is there
 #   labour.vhf.head_born_s, labour.vhf.delivered_s, labour.vhf.warnings
+#   labour.vhf_full.*              the same at the full resolution
 set -euo pipefail
 build=${PARTUS_BUILD:-$PWD/build}
 root=${PARTUS_ROOT:-$PWD}
@@ -82,18 +83,20 @@ print("labour.fetal_axis_full.substeps_per_step", s["tissues"][0]["substeps"] / 
 print("labour.fetal_axis_full.warnings", s["warnings"])
 PY
 if "$build/partus" check "$root/assets/scenarios/labour-lot-vhf.json" >/dev/null 2>&1; then
-  PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "$root/assets/scenarios/labour-lot-vhf.json" --duration 200 \
-    --out "$dir/v" >/dev/null
-  /usr/bin/python3 - "$dir/v/events.json" "$dir/v/summary.json" <<'PY'
+  sed 's/"resolution": "coarse"/"resolution": "full"/' "$root/assets/scenarios/labour-lot-vhf.json" >"$dir/vhf_full.json"
+  for run in vhf:"$root/assets/scenarios/labour-lot-vhf.json" vhf_full:"$dir/vhf_full.json"; do
+    PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "${run#*:}" --duration 200 --out "$dir/${run%%:*}" >/dev/null
+    /usr/bin/python3 - "$dir/${run%%:*}" "labour.${run%%:*}" <<'PY'
 import json, sys
-s = json.load(open(sys.argv[2]))
-ev = json.load(open(sys.argv[1]))["events"]
+s = json.load(open(sys.argv[1] + "/summary.json"))
+ev = json.load(open(sys.argv[1] + "/events.json"))["events"]
 first = lambda name: next((x["time_s"] for x in ev if x["event"] == name), -1)
-print("labour.vhf.rtf", s["real_time_factor"])
-print("labour.vhf.head_born_s", first("head born"))
-print("labour.vhf.delivered_s", first("expulsion"))
-print("labour.vhf.warnings", s["warnings"])
+print(sys.argv[2] + ".rtf", s["real_time_factor"])
+print(sys.argv[2] + ".head_born_s", first("head born"))
+print(sys.argv[2] + ".delivered_s", first("expulsion"))
+print(sys.argv[2] + ".warnings", s["warnings"])
 PY
+  done
 else
-  echo "labour_bench: no Visible Human Female mirror, labour.vhf.* skipped" >&2
+  echo "labour_bench: no Visible Human Female mirror, labour.vhf*.* skipped" >&2
 fi

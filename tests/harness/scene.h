@@ -31,6 +31,20 @@ static inline pt_model *scene_file(const char *path)
     return m;
 }
 
+/* The text of a scenario file (paths relative to the repository root), in a buffer of the
+ * caller's file that the next call overwrites; NULL, with a failure recorded, when unreadable. */
+static inline char *scene_text(const char *path)
+{
+    static char buf[1 << 16];
+    FILE *f = fopen(path, "rb");
+    CHECK_MSG(f != NULL, "cannot open %s", path);
+    if (!f) return NULL;
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = 0;
+    return buf;
+}
+
 static inline void scene_run(const pt_model *m, pt_data *d, double seconds)
 {
     long n = (long)(seconds / m->dt + 0.5);

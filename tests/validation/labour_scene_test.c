@@ -35,13 +35,8 @@ static char *replaced(const char *text, const char *from, const char *to)
  * (SCENE_TISSUE_STEP's). */
 static char *scenario_text(const char *step, const char *tissue)
 {
-    FILE *f = fopen("assets/scenarios/labour-lot.json", "rb");
-    CHECK(f != NULL);
-    if (!f) return NULL;
-    static char buf[1 << 16];
-    size_t n = fread(buf, 1, sizeof buf - 1, f);
-    fclose(f);
-    buf[n] = 0;
+    char *buf = scene_text("assets/scenarios/labour-lot.json");
+    if (!buf) return NULL;
     char *a = replaced(buf, SCENE_STEP, step), *b = a ? replaced(a, SCENE_TISSUE_STEP, tissue) : NULL;
     free(a);
     return b;

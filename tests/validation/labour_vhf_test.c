@@ -4,11 +4,13 @@
  * first case checks those numbers against the pelvis as Partus measures it, so that the file
  * cannot drift from the anatomy. The second runs the scene to the delivery: the head descends,
  * engages and flexes, is born, and the trunk follows, as in the procedural pelvis (the thesis's
- * default LOT delivers, 4.7), with no step refused. The levator's largest stretch, 4.6 as the
- * trunk passes the pubis, is above the 3.26 that Lien et al. (2004) give for its most
- * stretched part in a real birth; the bound of 6 catches a levator torn apart, not that. A
- * refused step used to stall this scene for good from 105.5 s, when the trunk came to lie on
- * the levator's attachment to the pubis (tissue_scene_test.c has the case on its own). */
+ * default LOT delivers, 4.7), with no step refused. The third does the same with the fetus in
+ * ROT, which in this pelvis is not LOT's mirror, with at most a few steps refused. The
+ * levator's largest stretch, 4.6 as the trunk passes the pubis, is above the 3.26 that Lien et
+ * al. (2004) give for its most stretched part in a real birth; the bound of 6 catches a levator
+ * torn apart, not that. Refused steps used to stall the LOT scene for good from 105.5 s, when
+ * the trunk came to lie on the levator's attachment to the pubis, and cost ROT 311 steps
+ * (tissue_scene_test.c has both cases on their own). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -74,10 +76,24 @@ static void the_scene_sits_on_the_pelvis_it_names(void)
     pt_model_free(m);
 }
 
-static void the_head_is_born_and_the_trunk_delivered(void)
+/* The scene, or with the fetus in ROT when rot: the text of the file with its one position
+ * replaced. */
+static pt_model *scene(int rot)
+{
+    if (!rot) return scene_file(SCENE);
+    char *buf = scene_text(SCENE);
+    if (!buf) return NULL;
+    char *at = strstr(buf, "\"fetal_position\": \"LOT\"");
+    CHECK(at != NULL);
+    if (!at) return NULL;
+    memcpy(strstr(at, "LOT"), "ROT", 3);
+    return scene_compile(buf);
+}
+
+static void delivered(int rot)
 {
     if (!have_mirror()) return;
-    pt_model *m = scene_file(SCENE);
+    pt_model *m = scene(rot);
     if (!m) return;
     pt_data *d = pt_data_create(m);
     long n = (long)(240 / m->dt + 0.5);
@@ -87,7 +103,7 @@ static void the_head_is_born_and_the_trunk_delivered(void)
         if (i % 100 == 0) stretch = fmax(stretch, pt_tissue_max_stretch(m, d, 0, NULL));
     }
     const int order[] = {PT_EV_DESCENT, PT_EV_ENGAGEMENT, PT_EV_FLEXION, PT_EV_HEAD_BORN, PT_EV_EXPULSION};
-    printf("labour-lot-vhf:");
+    printf("labour-lot-vhf%s:", rot ? " in ROT" : "");
     for (size_t k = 0; k < sizeof order / sizeof order[0]; k++)
         printf(" %s %.1f s", pt_event_name(order[k]), pt_event_time(m, d, order[k]));
     printf("; largest levator stretch %.2f; %ld steps refused\n", stretch, (long)d->warnings);
@@ -98,10 +114,18 @@ static void the_head_is_born_and_the_trunk_delivered(void)
                       pt_event_name(order[k]), pt_event_name(order[k - 1]));
     }
     CHECK(pt_event_time(m, d, PT_EV_ARREST) < 0);
-    CHECK_EQ_INT((int)d->warnings, 0);
+    CHECK(d->warnings <= (rot ? 5 : 0));
     CHECK(stretch > 1.5 && stretch < 6);
     pt_data_free(d);
     pt_model_free(m);
 }
 
-CHECK_MAIN("labour_vhf", CASE(the_scene_sits_on_the_pelvis_it_names), CASE(the_head_is_born_and_the_trunk_delivered))
+static void the_head_is_born_and_the_trunk_delivered(void) { delivered(0); }
+
+/* The pelvis is not symmetric, so ROT is not LOT's mirror; it is delivered too. Its trunk comes
+ * down onto the levator's attachment to the pubis, where the tissue pinched against the bone
+ * must yield: refused at every step, the crush cost 311 refused steps. */
+static void in_rot_the_head_is_born_and_the_trunk_delivered(void) { delivered(1); }
+
+CHECK_MAIN("labour_vhf", CASE(the_scene_sits_on_the_pelvis_it_names), CASE(the_head_is_born_and_the_trunk_delivered),
+           CASE(in_rot_the_head_is_born_and_the_trunk_delivered))

@@ -13,7 +13,7 @@
  * a softer tissue set at run time lets the sphere sink deeper, a step that would invert an
  * element is rolled back without NaN, a sphere stopped while it crushed the block is pushed back
  * out by it, a sphere on a bone plate flattens the element held there without stalling the
- * scene, a failed tissue advance is undone by the step's backup, and a block left with
+ * scene, a layer pinched against bone yields and recovers, a failed tissue advance is undone by the step's backup, and a block left with
  * elements inverted recovers. */
 #include <math.h>
 #include <omp.h>
@@ -237,6 +237,51 @@ static void a_sphere_stopped_by_a_crushing_push_is_pushed_back_out(void)
     pt_model_free(m);
 }
 
+/* A layer 3 mm thick held to a bone plate at its underside, every element with a corner on the
+ * plate, and a 1 cm sphere pushed onto it with 60 N, more than the layer can bear under it. The
+ * plate's contact stops the sphere, which pinches the layer against the bone. The first crush
+ * is refused and the sphere stopped, but the push brings it straight back: a crush of elements
+ * held to bone that comes back within a few steps stands, and elements flattened before a step
+ * are not counted as crushed by it. The sphere reaches the plate with 27 of the 500 steps
+ * refused. Refused at every step, the crush had 359 of them refused, the sphere held 0.7 mm
+ * off the plate, and every step of the second after the push refused. Released, the layer lets
+ * the sphere go and stands upright again. */
+static void a_layer_pinched_against_bone_yields_and_recovers(void)
+{
+    const char *json =
+        "{\"name\": \"pinched layer\", \"time_step_s\": 0.001, \"gravity\": false,"
+        " \"bodies\": [{\"name\": \"bone\", \"mass_kg\": 1, \"fixed\": true, \"inertia_kg_m2\": [1, 1, 1]},"
+        "  {\"name\": \"ball\", \"mass_kg\": 0.1, \"linear_damping_ns_per_m\": 20,"
+        "   \"position_m\": [0, 0.0135, 0], \"shape\": {\"type\": \"sphere\", \"size_m\": [0.01, 0, 0]}}],"
+        " \"loads\": [{\"body\": \"ball\", \"force_n\": [0, -60, 0], \"start_s\": 0, \"end_s\": 0.5},"
+        "  {\"body\": \"ball\", \"force_n\": [0, 0.5, 0], \"start_s\": 0.5, \"end_s\": 10}],"
+        " \"contact\": {\"stiffness_n_per_m\": 100000, \"damping_ns_per_m\": 50, \"friction\": 0,"
+        "  \"meshes\": [{\"body\": \"bone\", \"grid\": {\"size_m\": [0.06, 0, 0.06], \"cells\": [2, 0, 2]}}],"
+        "  \"bodies\": [\"ball\"]},"
+        " \"tissues\": [{\"name\": \"layer\", \"box\": {\"lo_m\": [-0.02, 0, -0.02], \"hi_m\": [0.02, 0.003, 0.02],"
+        "  \"cells\": [8, 1, 8]}, \"damping_per_s\": 60, \"target_dt_s\": 0.001, \"friction\": 0,"
+        "  \"contact_bodies\": [\"ball\"], \"fix_plane\": {\"normal\": [0, 1, 0], \"offset_m\": 0}}]}";
+    pt_model *m = scene_compile(json);
+    if (!m) return;
+    pt_data *d = pt_data_create(m);
+    const int ball = pt_body_index(m, "ball");
+    scene_run(m, d, 0.5);
+    long pushed = (long)d->warnings;
+    double bottom = d->body_pos[3 * ball + 1] - 0.01;
+    scene_run(m, d, 1.0);
+    printf("under 60 N: %ld steps refused of 500, the sphere's lowest point %.3f mm from the plate; released: %ld more "
+           "refused, the sphere %.3f mm above the plate, %d elements inverted\n",
+           pushed, 1000 * bottom, (long)d->warnings - pushed, 1000 * (d->body_pos[3 * ball + 1] - 0.01),
+           pt_tissue_inverted_elements(m, d, 0));
+    CHECK(pushed <= 60);
+    CHECK(bottom < 0.0003);
+    CHECK((long)d->warnings - pushed <= 10);
+    CHECK(d->body_pos[3 * ball + 1] - 0.01 > 0.002);
+    CHECK_EQ_INT(pt_tissue_inverted_elements(m, d, 0), 0);
+    pt_data_free(d);
+    pt_model_free(m);
+}
+
 /* A 30 kg ball sinking slowly (20 kN s/m of damping) into the block, which is compiled at the
  * edge of its stable substep at rest (safety 1): the block under the ball stiffens past that
  * substep, which alone blows up within the first seconds (a run of this scene before the
@@ -435,5 +480,6 @@ CHECK_MAIN("tissue_scene", CASE(rests_on_the_tissue_like_the_second_method), CAS
            CASE(threads_snapshot_and_runtime_material), CASE(an_inverting_step_is_rolled_back),
            CASE(a_sphere_stopped_by_a_crushing_push_is_pushed_back_out),
            CASE(a_body_on_bone_flattens_the_tissue_held_there_without_stalling),
+           CASE(a_layer_pinched_against_bone_yields_and_recovers),
            CASE(a_failed_tissue_advance_is_restored_by_the_step),
            CASE(a_block_left_inverted_recovers), CASE(a_stiffening_block_keeps_a_stable_substep))

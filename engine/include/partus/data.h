@@ -24,6 +24,7 @@ typedef struct pt_data {
     double *applied_force;  /* PT_MAX_APPLIED x 3, world, N */
     double *applied_left;   /* PT_MAX_APPLIED, s remaining */
     int64_t warnings;       /* numerical trouble seen (rolled-back steps) */
+    int64_t crush_refused;  /* 1 + the step last refused for crushing a tissue, 0 for none */
     double *event_time;     /* PT_NEVENT (partus/labour.h): s, -1 = not yet */
     double *labour_track;   /* history the event detector keeps (labour_track.h) */
     double *contact_state;  /* contact manifolds and friction springs (engine/src/contact_step.c);
