@@ -106,10 +106,11 @@ size_t tissue_clock_len(const pt_model *m)
 
 size_t tissue_arena_bytes(const pt_model *m)
 {
-    /* per node: world positions now and one substep earlier, the index of a node the projection
-     * moved, whether it was projected and its push on the body; per element: whether it was
-     * checked and its index in the list of those to check; the start-of-step poses; and the
-     * frequency estimate's 15 doubles per node, taken and released before the rest */
+    /* per node: world positions now and one substep earlier, the displacement at the start of
+     * the step, the index of a node the projection moved, whether it was projected and its push
+     * on the body; per element: whether it was checked and its index in the list of those to
+     * check; the start-of-step poses; and the frequency estimate's 15 doubles per node, taken
+     * and released before the rest */
     if (!m->tissues) return 0;
     return (24 * sizeof(double) + sizeof(int) + 1 + sizeof(pt_wrench)) * tissue_node_len(m) +
            (1 + sizeof(int)) * tissue_elem_len(m) + 7 * sizeof(double) * (size_t)m->nbody + 512;
