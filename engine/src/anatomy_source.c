@@ -32,8 +32,7 @@ static int source_build(const char *data_dir, int source, int decimated, pt_pelv
         if (!anat_dir_for(data_dir, dir, sizeof dir)) {
             memset(out, 0, sizeof *out);
             return ptu_fail(err, errsz, PT_ENOENT,
-                            "pelvis 'vhf': no anatomy directory (make fetch-anatomy, or set PARTUS_ANATOMY_DIR "
-                            "to the Visible Human Female pelvis)");
+                            "pelvis 'vhf': no anatomy directory (" ANAT_DIR_HINT ")");
         }
         return pt_anatomy_pelvis_vhf(dir, decimated, out, err, errsz);
     }

@@ -20,6 +20,8 @@ const char *anat_source_names(void);
  * assets/scenarios): pt_anatomy_dir of the repository that holds it, else of the working
  * directory; NULL when neither has one. */
 const char *anat_dir_for(const char *data_dir, char *buf, size_t bufsz);
+/* What to do when anat_dir_for finds none, for the messages that say so. */
+#define ANAT_DIR_HINT "make fetch-anatomy, or set PARTUS_ANATOMY_DIR to the Visible Human Female pelvis"
 
 /* The pelves one compile has built, one per source: a scene names its pelvis once for each
  * bone it collides with and each tissue it grows, and each build measures and indexes the whole

@@ -60,8 +60,7 @@ static void read_pelvis(json_t *pv, const char *path, const char *data_dir, spec
         char dir[1024];
         if (m->pelvis_source < 0) spec_errorf(e, p, "'%s' is not a pelvis; use %s", src, anat_source_names());
         else if (m->pelvis_source == ANAT_SOURCE_VHF && !anat_dir_for(data_dir, dir, sizeof dir))
-            spec_errorf(e, p, "no anatomy directory for 'vhf' (make fetch-anatomy, or set PARTUS_ANATOMY_DIR to the "
-                              "Visible Human Female pelvis)");
+            spec_errorf(e, p, "no anatomy directory for 'vhf' (" ANAT_DIR_HINT ")");
     }
     spec_path_key(p, sizeof p, path, "bone");
     m->pelvis_bone = -1;

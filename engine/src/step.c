@@ -124,9 +124,9 @@ void pt_step(const pt_model *m, pt_data *d)
         tissue_stop(m, d);
         tissue_estimate_now(m, d);
         pt_state_save(m, d, backup);
-        if (tissue_advance(m, d, NULL, 1) != 0) {
+        if (tissue_advance(m, d, NULL, TISSUE_CONTACT) != 0) {
             pt_state_load(m, d, backup);
-            if (tissue_advance(m, d, NULL, 0) != 0) pt_state_load(m, d, backup);
+            if (tissue_advance(m, d, NULL, TISSUE_NO_CONTACT) != 0) pt_state_load(m, d, backup);
         }
     }
     age_applied_forces(d, m->dt);
