@@ -120,11 +120,15 @@ void pt_step(const pt_model *m, pt_data *d)
          * and for this step the tissue relaxes against the stopped bodies, so that its push
          * drives them back out at the next step. Relaxed on its own, the tissue flowed into a
          * body it had pressed on, and the next step's projection crushed it again, at every
-         * step. Should the relaxation against the bodies fail too, the tissue relaxes alone. */
+         * step. This relaxation is not checked for crushed elements: the bodies are still, so a
+         * crush is the tissue's own, squeezed to the edge under them, and the same state would
+         * crush it again at every step. Refused, it stood the scene still for good after a 1 kN
+         * push on a block; let through, its push carries the bodies on and the flattened
+         * elements recover. Should the relaxation blow up, the tissue relaxes alone. */
         tissue_stop(m, d);
         tissue_estimate_now(m, d);
         pt_state_save(m, d, backup);
-        if (tissue_advance(m, d, NULL, TISSUE_CONTACT) != 0) {
+        if (tissue_advance(m, d, NULL, TISSUE_CONTACT_UNCHECKED) != 0) {
             pt_state_load(m, d, backup);
             if (tissue_advance(m, d, NULL, TISSUE_NO_CONTACT) != 0) pt_state_load(m, d, backup);
         }

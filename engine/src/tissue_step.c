@@ -180,6 +180,7 @@ typedef struct {
     int *around;
     unsigned char *checked;
     double *u0; /* the displacements at the start of the step */
+    int check;  /* a crushed element fails the advance */
     int yield;  /* elements held to bone may be crushed */
     pt_tissue_project_work nodes;
 } projection_work;
@@ -192,6 +193,7 @@ static projection_work take_projection_work(pt_data *d, const pt_tled_model *tl)
     w.nodes.projected = arena_take(d, (size_t)tl->nnode);
     w.nodes.reaction = arena_take(d, sizeof(pt_wrench) * (size_t)tl->nnode);
     w.u0 = arena_take(d, 3 * sizeof(double) * (size_t)tl->nnode);
+    w.check = 1;
     w.yield = 0;
     return w;
 }
@@ -225,7 +227,7 @@ static int project(const pt_model *m, pt_data *d, const pt_tissue *t, const pt_t
             moment = ptu_v3_madd(moment, ptu_v3_add(ptu_v3_load(tl->x0 + 3 * i), ptu_v3_load(u + 3 * i)), tl->mass[i]);
         }
         /* once every moved node is in place */
-        if (!bad) bad = around_inverted(tl, u, work->u0, work->yield, projected, work->checked, work->around);
+        if (!bad && work->check) bad = around_inverted(tl, u, work->u0, work->yield, projected, work->checked, work->around);
         if (last && mass > 0) {
             c[6] = mass;
             ptu_v3_store(c + 7, ptu_v3_scale(moment, 1.0 / mass));
@@ -274,6 +276,7 @@ int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int conta
         if (t->nbody) {
             work = take_projection_work(d, &tl);
             memcpy(work.u0, d->tissue_u + n3, 3 * sizeof(double) * (size_t)tl.nnode);
+            work.check = contact != TISSUE_CONTACT_UNCHECKED;
             work.yield = contact == TISSUE_CONTACT_YIELDING;
         }
         for (int k = 1; k <= nsub && !bad; k++) {

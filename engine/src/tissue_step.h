@@ -17,8 +17,10 @@ double *tissue_poses_before(const pt_model *m, pt_data *d);
 
 /* How tissue_advance treats the bodies: not at all; projecting the nodes out of them, where a
  * projection that crushes an element (to a volume ratio of min_jacobian or below) fails the
- * advance; or the same, except that elements with a corner held to bone may be crushed. */
-enum { TISSUE_NO_CONTACT = 0, TISSUE_CONTACT = 1, TISSUE_CONTACT_YIELDING = 2 };
+ * advance; the same, except that elements with a corner held to bone may be crushed; or
+ * projecting them without the check, for the tissue relaxing against bodies stopped after a
+ * refused step (step.c). */
+enum { TISSUE_NO_CONTACT = 0, TISSUE_CONTACT = 1, TISSUE_CONTACT_YIELDING = 2, TISSUE_CONTACT_UNCHECKED = 3 };
 #define TISSUE_CRUSHED 1
 /* Steps after a refused crush in which the tissue held to bone yields (step.c). */
 #define TISSUE_YIELD_STEPS 10

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """partusd control ops against a real daemon: HTTP endpoints, sessions, pause/step/reset,
-set_param, snapshot/restore, apply_force, and frames that agree with get_state."""
+set_param, snapshot/restore, apply_force (up to a blow that crushes the demo's tissue), and frames
+that agree with get_state."""
 import math
 import os
 import sys
@@ -215,5 +216,33 @@ async def broken_scenarios_refused():
     shutil.rmtree(scen)
 
 
+async def a_blow_leaves_the_tissue_demo_running():
+    """The largest force apply_force accepts, 10 kN down on the demo's head for a quarter of a
+    second: the session steps on, and by 6.5 s the head rests where an unstruck session's does."""
+    with Daemon(scenario="tissue-demo.json") as d:
+        c = await Client.connect(d.url(role="instructor"))
+        await c.ok("pause")
+        await c.ok("step", {"n": 2000})
+        state = await c.ok("get_state")
+        head = next(b for b in state["bodies"] if b["name"] == "head")
+        await c.ok("apply_force", {"body": "head", "point": head["pos_m"], "force": [0, -10000, 0],
+                                   "duration": 0.25})
+        await c.ok("step", {"n": 500})
+        struck = await c.ok("get_state")
+        await c.ok("step", {"n": 4000})
+        after = await c.ok("get_state")
+        fresh = (await c.ok("load_scenario", {"scenario": "tissue-demo.json"}))["session"]
+        await c.ok("step", {"session": fresh, "n": 6500})
+        unstruck = await c.ok("get_state", {"session": fresh})
+
+        def head_y(st):
+            return next(b for b in st["bodies"] if b["name"] == "head")["pos_m"][1]
+        assert struck["warnings"] > state["warnings"], (state["warnings"], struck["warnings"])
+        assert after["warnings"] == struck["warnings"], "steps were still refused long after the blow"
+        assert abs(head_y(after) - head_y(unstruck)) < 5e-5, (head_y(after), head_y(unstruck))
+        await c.close()
+        await still_answers(d)
+
 run_cases("server_control", [broken_scenarios_refused, http_endpoints, pause_step_reset, params_and_ranges, snapshot_force_restore,
-                             frames_match_state, cardinal_events_pushed])
+                             frames_match_state, cardinal_events_pushed,
+                             a_blow_leaves_the_tissue_demo_running])

@@ -476,10 +476,52 @@ static void a_body_on_bone_flattens_the_tissue_held_there_without_stalling(void)
     pt_model_free(m);
 }
 
+/* The shipped demo scene, struck from above for a quarter of a second at 2 s with 3 and 10 kN
+ * (the "apply_force" limit), then left to run on through its 15 N load from 3 to 6 s. The
+ * blow is refused where it would crush the block, and the block, relaxing against the stopped
+ * head, crushes elements under it on its own: that relaxation stands, so the block throws the
+ * head back up and it settles where it settles unstruck. Checked against the same scene without
+ * the blow: at 6.5 s the head rests within 0.05 mm of it, no step is refused after 2.5 s and no
+ * element is left inverted. When the relaxation was refused as a crush too, the head stayed
+ * 2 cm deep in the block and every step from the blow on was refused (9,975 and 9,992 of the
+ * 10,000). */
+static void a_blow_on_the_demo_block_leaves_it_running(void)
+{
+    pt_model *m = scene_file("assets/scenarios/tissue-demo.json");
+    if (!m) return;
+    const int head = pt_body_index(m, "head");
+    pt_data *d = pt_data_create(m);
+    scene_run(m, d, 6.5);
+    const double unstruck = d->body_pos[3 * head + 1];
+    pt_data_free(d);
+    const double blows[] = {3000, 10000};
+    for (int k = 0; k < 2; k++) {
+        d = pt_data_create(m);
+        scene_run(m, d, 2.0);
+        const double at[3] = {0, d->body_pos[3 * head + 1], 0}, push[3] = {0, -blows[k], 0};
+        CHECK_EQ_INT(pt_apply_force(m, d, head, at, push, 0.25), PT_OK);
+        scene_run(m, d, 0.5);
+        long struck = (long)d->warnings;
+        scene_run(m, d, 4.0);
+        double y = d->body_pos[3 * head + 1];
+        int inverted = pt_tissue_inverted_elements(m, d, 0);
+        printf("%.0f N for 0.25 s: %ld steps refused, %ld after 2.5 s; at 6.5 s the head at %.4f mm (unstruck %.4f "
+               "mm), %d elements inverted\n",
+               blows[k], struck, (long)d->warnings - struck, 1000 * y, 1000 * unstruck, inverted);
+        CHECK(struck > 0);
+        CHECK_EQ_INT((int)(d->warnings - struck), 0);
+        CHECK(fabs(y - unstruck) < 5e-5);
+        CHECK_EQ_INT(inverted, 0);
+        pt_data_free(d);
+    }
+    pt_model_free(m);
+}
+
 CHECK_MAIN("tissue_scene", CASE(rests_on_the_tissue_like_the_second_method), CASE(mass_scaling_keeps_the_rest),
            CASE(threads_snapshot_and_runtime_material), CASE(an_inverting_step_is_rolled_back),
            CASE(a_sphere_stopped_by_a_crushing_push_is_pushed_back_out),
            CASE(a_body_on_bone_flattens_the_tissue_held_there_without_stalling),
            CASE(a_layer_pinched_against_bone_yields_and_recovers),
            CASE(a_failed_tissue_advance_is_restored_by_the_step),
-           CASE(a_block_left_inverted_recovers), CASE(a_stiffening_block_keeps_a_stable_substep))
+           CASE(a_block_left_inverted_recovers), CASE(a_stiffening_block_keeps_a_stable_substep),
+           CASE(a_blow_on_the_demo_block_leaves_it_running))
