@@ -15,7 +15,7 @@ CFLAGS_BASE := -std=c11 -D_DEFAULT_SOURCE -D_GNU_SOURCE $(WARN) -fopenmp -g \
                -Iengine/include -Iengine/src -Itests/harness -I/usr/include/suitesparse
 CFLAGS   := $(CFLAGS_BASE) $(OPT)
 SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
-LDLIBS_ENGINE := -ljansson -lccd -lcholmod -lz -lm -fopenmp
+LDLIBS_ENGINE := -ljansson -lccd -lcholmod -lmeshoptimizer -lz -lm -fopenmp
 
 .PHONY: all deps run test bench clean check-tests
 .DEFAULT_GOAL := all

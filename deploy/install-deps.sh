@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 debian_packages=(
   build-essential pkg-config
-  libwebsockets-dev libjansson-dev libccd-dev libsuitesparse-dev zlib1g-dev
+  libwebsockets-dev libjansson-dev libccd-dev libsuitesparse-dev libmeshoptimizer-dev zlib1g-dev
   libopenblas0-openmp
   python3 python3-websockets
   chromium

@@ -2,7 +2,8 @@
  * no mirror is configured): the pelvimetry measured on its meshes against the independent values
  * of the mirror's pelvimetry_VH_F.json (within 0.5 cm), its landmarks in the pelvis frame (inlet
  * normal +y, symphysis at +z, left spine at +x), closed outward bones, the same measures from
- * the release GLB alone and from the 12k-triangle parts, and errors for a missing directory. */
+ * the release GLB alone and from the 12k-triangle parts, the decimated pelvis from the GLB alone
+ * (decimated by the engine), and errors for a missing directory. */
 #include <jansson.h>
 #include <limits.h>
 #include <math.h>
@@ -139,10 +140,39 @@ static void vhf_from_glb_alone(void)
         CHECK_NEAR(a.measured.interspinous_m, b.measured.interspinous_m, 1e-4);
         CHECK_NEAR(a.measured.outlet_ap_m, b.measured.outlet_ap_m, 1e-4);
     }
-    /* Only the GLB: the decimated parts are not in it. */
-    CHECK_EQ_INT(pt_anatomy_pelvis_vhf(tmpl, 1, &a, err, sizeof err), PT_ENOENT);
-    CHECK_MSG(strstr(err, "_12k.obj") != NULL, "%s", err);
-    CHECK(a.bone[0] == NULL);
+    pt_anatomy_pelvis_free(&a);
+    pt_anatomy_pelvis_free(&b);
+    /* Only the GLB: the decimated pelvis is the full one decimated (hip bones and sacrum to the
+     * budgets of the 12k parts, the coccyx whole), still closed, its diameters within 3 mm and its
+     * landmarks within 6 mm of the full meshes' (the mirror's own 12k parts: 1 and 3 mm). */
+    CHECK_EQ_INT(pt_anatomy_pelvis_vhf(tmpl, 1, &a, err, sizeof err), 0);
+    CHECK_MSG(!err[0], "%s", err);
+    CHECK_EQ_INT(pt_anatomy_pelvis_vhf(dir, 0, &b, err, sizeof err), 0);
+    if (a.bone[0] && b.bone[0]) {
+        check_frame(&a);
+        CHECK_NEAR(a.measured.conjugate_m, b.measured.conjugate_m, 0.003);
+        CHECK_NEAR(a.measured.inlet_transverse_m, b.measured.inlet_transverse_m, 0.003);
+        CHECK_NEAR(a.measured.interspinous_m, b.measured.interspinous_m, 0.003);
+        CHECK_NEAR(a.measured.intertuberous_m, b.measured.intertuberous_m, 0.003);
+        CHECK_NEAR(a.measured.outlet_ap_m, b.measured.outlet_ap_m, 0.003);
+        const int budget[PTT_PELVIS_NBONE] = {4218, 4008, 3534, 1390};
+        for (int k = 0; k < PTT_PELVIS_NBONE; k++)
+            CHECK_MSG(a.bone[k]->ntri <= budget[k] && a.bone[k]->ntri >= 0.9 * budget[k], "bone %d: %d triangles", k,
+                      a.bone[k]->ntri);
+        const pt_pelvis_landmarks *la = &a.lm, *lb = &b.lm;
+        const pt_vec3 pairs[][2] = {{la->promontory, lb->promontory},     {la->symph_top, lb->symph_top},
+                                    {la->symph_bottom, lb->symph_bottom}, {la->spine_l, lb->spine_l},
+                                    {la->spine_r, lb->spine_r},           {la->tuber_l, lb->tuber_l},
+                                    {la->tuber_r, lb->tuber_r},           {la->coccyx_tip, lb->coccyx_tip},
+                                    {la->sacrococcygeal, lb->sacrococcygeal}};
+        double worst = 0;
+        for (size_t k = 0; k < sizeof pairs / sizeof pairs[0]; k++)
+            worst = fmax(worst, ptu_v3_norm(ptu_v3_sub(pairs[k][0], pairs[k][1])));
+        printf("VHF decimated from the GLB: %d, %d, %d, %d triangles; landmarks within %.2f mm of the full meshes'\n",
+               a.bone[0]->ntri, a.bone[1]->ntri, a.bone[2]->ntri, a.bone[3]->ntri, 1000 * worst);
+        CHECK(worst < 0.006);
+    }
+    pt_anatomy_pelvis_free(&a);
     pt_anatomy_pelvis_free(&b);
     unlink(dst);
     rmdir(tmpl);

@@ -10,7 +10,8 @@
  * al. (2004) give for its most stretched part in a real birth; the bound of 6 catches a levator
  * torn apart, not that. Refused steps used to stall the LOT scene for good from 105.5 s, when
  * the trunk came to lie on the levator's attachment to the pubis, and cost ROT 311 steps
- * (tissue_scene_test.c has both cases on their own). */
+ * (tissue_scene_test.c has both cases on their own). The fourth runs the scene from the public
+ * release's GLB alone, whose pelvis the engine decimates itself, against the mirror's parts. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -90,34 +91,56 @@ static pt_model *scene(int rot)
     return scene_compile(buf);
 }
 
-static void delivered(int rot)
+static const int order[] = {PT_EV_DESCENT, PT_EV_ENGAGEMENT, PT_EV_FLEXION, PT_EV_HEAD_BORN, PT_EV_EXPULSION};
+#define NORDER ((int)(sizeof order / sizeof order[0]))
+
+typedef struct {
+    double t[NORDER], stretch, arrest;
+    long refused;
+} outcome;
+
+/* Runs the scene (in ROT when rot) until the trunk is delivered, or 240 s. */
+static int run(int rot, const char *what, outcome *o)
 {
-    if (!have_mirror()) return;
     pt_model *m = scene(rot);
-    if (!m) return;
+    if (!m) return -1;
     pt_data *d = pt_data_create(m);
     long n = (long)(240 / m->dt + 0.5);
-    double stretch = 0;
+    o->stretch = 0;
     for (long i = 0; i < n && pt_event_time(m, d, PT_EV_EXPULSION) < 0; i++) {
         pt_step(m, d);
-        if (i % 100 == 0) stretch = fmax(stretch, pt_tissue_max_stretch(m, d, 0, NULL));
+        if (i % 100 == 0) o->stretch = fmax(o->stretch, pt_tissue_max_stretch(m, d, 0, NULL));
     }
-    const int order[] = {PT_EV_DESCENT, PT_EV_ENGAGEMENT, PT_EV_FLEXION, PT_EV_HEAD_BORN, PT_EV_EXPULSION};
-    printf("labour-lot-vhf%s:", rot ? " in ROT" : "");
-    for (size_t k = 0; k < sizeof order / sizeof order[0]; k++)
-        printf(" %s %.1f s", pt_event_name(order[k]), pt_event_time(m, d, order[k]));
-    printf("; largest levator stretch %.2f; %ld steps refused\n", stretch, (long)d->warnings);
-    for (size_t k = 0; k < sizeof order / sizeof order[0]; k++) {
-        CHECK_MSG(pt_event_time(m, d, order[k]) >= 0, "no %s", pt_event_name(order[k]));
-        if (k > 0)
-            CHECK_MSG(pt_event_time(m, d, order[k]) > pt_event_time(m, d, order[k - 1]), "%s before %s",
-                      pt_event_name(order[k]), pt_event_name(order[k - 1]));
+    printf("labour-lot-vhf%s:", what);
+    for (int k = 0; k < NORDER; k++) {
+        o->t[k] = pt_event_time(m, d, order[k]);
+        printf(" %s %.1f s", pt_event_name(order[k]), o->t[k]);
     }
-    CHECK(pt_event_time(m, d, PT_EV_ARREST) < 0);
-    CHECK(d->warnings <= (rot ? 5 : 0));
-    CHECK(stretch > 1.5 && stretch < 6);
+    o->arrest = pt_event_time(m, d, PT_EV_ARREST);
+    o->refused = (long)d->warnings;
+    printf("; largest levator stretch %.2f; %ld steps refused\n", o->stretch, o->refused);
     pt_data_free(d);
     pt_model_free(m);
+    return 0;
+}
+
+static void check_in_order(const outcome *o)
+{
+    for (int k = 0; k < NORDER; k++) {
+        CHECK_MSG(o->t[k] >= 0, "no %s", pt_event_name(order[k]));
+        if (k > 0)
+            CHECK_MSG(o->t[k] > o->t[k - 1], "%s before %s", pt_event_name(order[k]), pt_event_name(order[k - 1]));
+    }
+    CHECK(o->arrest < 0);
+}
+
+static void delivered(int rot)
+{
+    outcome o;
+    if (!have_mirror() || run(rot, rot ? " in ROT" : "", &o) != 0) return;
+    check_in_order(&o);
+    CHECK(o.refused <= (rot ? 5 : 0));
+    CHECK(o.stretch > 1.5 && o.stretch < 6);
 }
 
 static void the_head_is_born_and_the_trunk_delivered(void) { delivered(0); }
@@ -127,5 +150,40 @@ static void the_head_is_born_and_the_trunk_delivered(void) { delivered(0); }
  * must yield: refused at every step, the crush cost 311 refused steps. */
 static void in_rot_the_head_is_born_and_the_trunk_delivered(void) { delivered(1); }
 
+/* The public release has the full meshes only (its GLB): there the engine decimates the hip
+ * bones and sacrum itself, to the budgets of the mirror's 12k-triangle parts, and keeps the
+ * coccyx whole. Run from a directory with the GLB alone, the scene must keep the outcome of the
+ * mirror's parts by the rule for coarser collision meshes: the same events in the same order,
+ * their times within 10%. With the coccyx decimated too (1,390 to 294 triangles) the head was
+ * born 12% later (122.6 s against 109.5 s): the head touches no hip bone on the way, only the
+ * coccyx, whose tip the decimation cut. */
+static void from_the_release_glb_alone_the_scene_keeps_its_outcome(void)
+{
+    char buf[1024], src[1200], dst[1200], real[4096], tmpl[] = "/tmp/partus-vhf-glb-XXXXXX";
+    if (!have_mirror()) return;
+    const char *dir = pt_anatomy_dir(getenv("PARTUS_ROOT"), buf, sizeof buf);
+    snprintf(src, sizeof src, "%s/VH_F_Pelvis.glb", dir);
+    CHECK(mkdtemp(tmpl) != NULL && realpath(src, real) != NULL);
+    snprintf(dst, sizeof dst, "%s/VH_F_Pelvis.glb", tmpl);
+    CHECK_EQ_INT(symlink(real, dst), 0);
+    outcome mirror, release;
+    const char *before = getenv("PARTUS_ANATOMY_DIR");
+    char *saved = before ? strdup(before) : NULL;
+    setenv("PARTUS_ANATOMY_DIR", tmpl, 1);
+    int rc = run(0, " from the release GLB", &release);
+    if (saved) setenv("PARTUS_ANATOMY_DIR", saved, 1);
+    else unsetenv("PARTUS_ANATOMY_DIR");
+    free(saved);
+    unlink(dst);
+    rmdir(tmpl);
+    if (rc != 0 || run(0, " from the mirror's 12k parts", &mirror) != 0) return;
+    check_in_order(&release);
+    for (int k = 0; k < NORDER; k++)
+        CHECK_MSG(fabs(release.t[k] - mirror.t[k]) <= 0.1 * mirror.t[k], "%s at %.1f s against %.1f s",
+                  pt_event_name(order[k]), release.t[k], mirror.t[k]);
+    CHECK(release.refused <= 5);
+}
+
 CHECK_MAIN("labour_vhf", CASE(the_scene_sits_on_the_pelvis_it_names), CASE(the_head_is_born_and_the_trunk_delivered),
-           CASE(in_rot_the_head_is_born_and_the_trunk_delivered))
+           CASE(in_rot_the_head_is_born_and_the_trunk_delivered),
+           CASE(from_the_release_glb_alone_the_scene_keeps_its_outcome))

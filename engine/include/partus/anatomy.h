@@ -169,8 +169,10 @@ int pt_pelvimetry_preset_load(const char *path, const char *name, pt_pelvimetry 
 int pt_anatomy_pelvis_procedural(const pt_pelvimetry *p, pt_pelvis *out, char *err, size_t errsz);
 
 /* Loads the Visible Human Female pelvis from dir: the four OBJ parts (decimated: the *_12k.obj
- * versions) when present, otherwise the public release VH_F_Pelvis.glb (full resolution only).
- * dir NULL: pt_anatomy_dir(). Errors as pt_anatomy_pelvis_procedural. */
+ * versions) when present, otherwise the public release VH_F_Pelvis.glb. Decimated without the
+ * *_12k.obj parts, the full meshes are decimated here (the hip bones and sacrum to those parts'
+ * budgets; the coccyx kept whole). dir NULL: pt_anatomy_dir(). Errors as
+ * pt_anatomy_pelvis_procedural. */
 int pt_anatomy_pelvis_vhf(const char *dir, int decimated, pt_pelvis *out, char *err, size_t errsz);
 
 /* The anatomy directory: $PARTUS_ANATOMY_DIR, else assets/anatomy/vhf or ../shared/anatomy/vhf-pelvis
