@@ -112,6 +112,8 @@ char *pd_scene_json(unsigned session, const char *scenario, const pt_model *m, d
                           m->name, "scenario", scenario, "dt_s", m->dt, "frame_rate_hz", frame_rate_hz, "bodies",
                           bodies, "metrics", metrics, "tissues", pd_tissue_scene_json(session, m), "quantum_m",
                           PTP_TISSUE_QUANTUM);
+    /* shown by the viewer: the licence of the anatomy it draws asks for it */
+    json_object_set_new(o, "credit", m->credit ? json_string(m->credit) : json_null());
     char *text = json_dumps(o, JSON_COMPACT);
     json_decref(o);
     return text;

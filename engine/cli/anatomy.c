@@ -14,7 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int write_obj(const char *dir, const char *name, const pt_trimesh *m)
+/* credit: the attribution the source's licence asks for, as a comment line, or NULL. */
+static int write_obj(const char *dir, const char *name, const pt_trimesh *m, const char *credit)
 {
     char path[1200], tmp[1300];
     snprintf(path, sizeof path, "%s/%s.obj", dir, name);
@@ -22,6 +23,7 @@ static int write_obj(const char *dir, const char *name, const pt_trimesh *m)
     FILE *f = fopen(tmp, "w");
     if (!f) return -1;
     fprintf(f, "# %s, pelvis frame, metres (partus anatomy)\n", name);
+    if (credit) fprintf(f, "# %s\n", credit);
     for (int i = 0; i < m->nvert; i++)
         fprintf(f, "v %.7g %.7g %.7g\n", m->vert[3 * i], m->vert[3 * i + 1], m->vert[3 * i + 2]);
     for (int i = 0; i < m->ntri; i++)
@@ -31,13 +33,13 @@ static int write_obj(const char *dir, const char *name, const pt_trimesh *m)
 }
 
 /* The boundary of a tissue (its nodes with the faces that use them) as OBJ; *ntri its faces. */
-static int write_tissue(const char *dir, const char *name, const pt_tetmesh *t, int *ntri)
+static int write_tissue(const char *dir, const char *name, const pt_tetmesh *t, const char *credit, int *ntri)
 {
     pt_surfmesh s;
     char err[256];
     if (pt_tetmesh_boundary(t, &s, err, sizeof err) != 0) return -1;
     pt_trimesh m = {.nvert = s.nvert, .ntri = s.ntri, .vert = s.vert, .tri = s.tri};
-    int rc = write_obj(dir, name, &m);
+    int rc = write_obj(dir, name, &m, credit);
     *ntri = s.ntri;
     pt_surfmesh_free(&s);
     return rc;
@@ -52,7 +54,8 @@ static void v3(FILE *f, const char *key, pt_vec3 v, int last)
     fprintf(f, "    \"%s\": [%.5f, %.5f, %.5f]%s\n", key, v.x, v.y, v.z, last ? "" : ",");
 }
 
-static int write_info(const char *dir, const char *source, const pt_pelvis *p, const tissue_counts *tc, int full)
+static int write_info(const char *dir, const char *source, const char *credit, const pt_pelvis *p,
+                      const tissue_counts *tc, int full)
 {
     char path[1200];
     snprintf(path, sizeof path, "%s/anatomy.json", dir);
@@ -60,6 +63,14 @@ static int write_info(const char *dir, const char *source, const pt_pelvis *p, c
     if (!f) return -1;
     const pt_pelvis_landmarks *l = &p->lm;
     fprintf(f, "{\n  \"pelvis\": \"%s\",\n  \"frame\": \"pelvis frame: origin at the inlet centre, +y along the inlet axis, +z anterior, +x maternal left; metres\",\n", source);
+    if (credit) {
+        fputs("  \"credit\": \"", f);
+        for (const char *c = credit; *c; c++) {
+            if (*c == '"') fputc('\\', f);
+            fputc(*c, f);
+        }
+        fputs("\",\n", f);
+    }
     fprintf(f, "  \"pelvimetry_cm\": {\"conjugate\": %.2f, \"inlet_transverse\": %.2f, \"interspinous\": %.2f, "
                "\"intertuberous\": %.2f, \"outlet_ap\": %.2f},\n",
             100 * p->measured.conjugate_m, 100 * p->measured.inlet_transverse_m, 100 * p->measured.interspinous_m,
@@ -123,6 +134,8 @@ int cli_anatomy(int argc, char **argv)
         fprintf(stderr, "partus anatomy: %s\n", err);
         return 1;
     }
+    /* the bones and the tissues grown around them are the Visible Human Female's */
+    const char *credit = strcmp(pelvis, "vhf") == 0 ? PT_VHF_CREDIT : NULL;
     pt_trimesh head, trunk;
     pt_head_params hp;
     pt_head_info hi;
@@ -136,7 +149,7 @@ int cli_anatomy(int argc, char **argv)
     if (!ok) fprintf(stderr, "partus anatomy: %s\n", err);
     else if (cli_make_dirs(out) < 0) { fprintf(stderr, "partus anatomy: cannot create %s: %s\n", out, strerror(errno)); ok = 0; }
     for (int b = 0; ok && b < PTT_PELVIS_NBONE; b++)
-        if (write_obj(out, bone_names[b], pv.bone[b]) != 0) ok = 0;
+        if (write_obj(out, bone_names[b], pv.bone[b], credit) != 0) ok = 0;
     tissue_counts tc[PTT_TISSUE_NKIND] = {{0}};
     for (int k = 0; ok && k < PTT_TISSUE_NKIND; k++) {
         pt_tetmesh t;
@@ -148,12 +161,12 @@ int cli_anatomy(int argc, char **argv)
         }
         tc[k].nelem = t.nelem;
         tc[k].nnode = t.nnode;
-        if (write_tissue(out, pt_tissue_kind_name(k), &t, &tc[k].ntri) != 0) ok = 0;
+        if (write_tissue(out, pt_tissue_kind_name(k), &t, credit, &tc[k].ntri) != 0) ok = 0;
         free(fixed);
         pt_tetmesh_free(&t);
     }
-    if (ok && (write_obj(out, "fetal_head", &head) != 0 || write_obj(out, "fetal_trunk", &trunk) != 0 ||
-               write_info(out, pelvis, &pv, tc, full) != 0)) ok = 0;
+    if (ok && (write_obj(out, "fetal_head", &head, NULL) != 0 || write_obj(out, "fetal_trunk", &trunk, NULL) != 0 ||
+               write_info(out, pelvis, credit, &pv, tc, full) != 0)) ok = 0;
     if (ok) {
         int ntri = 0;
         for (int b = 0; b < PTT_PELVIS_NBONE; b++) ntri += pv.bone[b]->ntri;

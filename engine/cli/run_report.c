@@ -55,13 +55,14 @@ int run_write_summary(const char *path, const pt_model *m, const pt_data *d, con
                               "neck_axial_rotation_deg", number(x.neck_axial / PT_DEG, 6),
                               "neck_lateral_bending_deg", number(x.neck_lateral / PT_DEG, 6), "kinetic_energy_j",
                               number(x.kinetic_energy, 9));
-    return dump(json_pack("{s:s, s:s, s:s, s:f, s:o, s:I, s:o, s:o, s:I, s:s, s:o, s:o}", "scenario", m->name,
+    json_t *o = json_pack("{s:s, s:s, s:s, s:f, s:o, s:I, s:o, s:o, s:I, s:s, s:o, s:o}", "scenario", m->name,
                           "scenario_file", scenario, "partus_version", pt_version(), "time_step_s", m->dt,
                           "simulated_s", number(d->time, 6), "steps", (json_int_t)d->nstep, "wall_s",
                           number(wall, 6), "real_time_factor", number(wall > 0 ? d->time / wall : 0.0, 3),
                           "warnings", (json_int_t)d->warnings, "state_hash", hash, "tissues", tissues, "final",
-                          final),
-                path);
+                          final);
+    if (o && m->credit) json_object_set_new(o, "credit", json_string(m->credit));
+    return dump(o, path);
 }
 
 int run_write_events(const char *path, const pt_model *m, const pt_data *d)

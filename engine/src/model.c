@@ -201,6 +201,7 @@ pt_model *pt_compile(const pt_spec *s, char *err, size_t errsz)
     anat_pelves pelves = {.data_dir = s->data_dir};
     int built = contact_compile(m, &s->contact, &pelves, &m->contact, err, errsz) == 0 &&
                 tissue_compile(m, s->tissue, s->ntissue, &pelves, &m->tissues, err, errsz) == 0;
+    if (pelves.built[ANAT_SOURCE_VHF] || pelves.built[ANAT_SOURCE_VHF + 1]) m->credit = PT_VHF_CREDIT;
     anat_pelves_free(&pelves);
     if (!built) {
         pt_model_free(m);

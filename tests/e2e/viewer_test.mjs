@@ -2,10 +2,11 @@
 // The viewer in headless Chromium against a real partusd running the neck bench: the canvas
 // draws and changes as the sim steps, the plots grow, a parameter set in the panel reaches the
 // server, a viewer token gets no controls and its commands are refused, late joiners and
-// reconnecting pages catch up, and the exports hold the plotted data.
-import { readFileSync } from 'node:fs';
+// reconnecting pages catch up, the exports hold the plotted data, and the credit of the real
+// pelvis is shown with it.
+import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { Daemon, launch, openViewer, status, waitFor, screenshot, runCases, check, ARTIFACTS } from './harness.mjs';
+import { Daemon, launch, openViewer, status, waitFor, screenshot, runCases, check, ARTIFACTS, ROOT } from './harness.mjs';
 
 const daemon = new Daemon('neck-bench.json');
 let browser;
@@ -151,6 +152,33 @@ async function scenario_load_from_panel() {
   await page.close();
 }
 
+// The Visible Human Female pelvis's licence asks for its credit wherever it is shown: the
+// page shows the scene's credit line once the instructor loads the scene in that pelvis, and
+// none for the neck bench (the VHF part is skipped, with a note, without a mirror of it). The
+// header names the scenario loaded.
+async function credit_shown_with_the_real_pelvis() {
+  const page = await openViewer(browser, daemon, 'instructor');
+  await waitFor(page, (s) => s.simTime > 0, 'no frame');
+  check(await page.locator('#credit').isHidden(), 'a credit line for the neck bench');
+  if (!['assets/anatomy/vhf', '../shared/anatomy/vhf-pelvis'].some((p) => existsSync(join(ROOT, p)))) {
+    console.log('# note: no Visible Human Female mirror, the real pelvis skipped');
+    await page.close();
+    return;
+  }
+  const req = (op, args) => page.evaluate(([o, a]) => window.partus.request(o, a), [op, args || {}]);
+  const session = (await status(page)).session;
+  await req('load_scenario', { scenario: 'labour-lot-vhf.json', session });
+  const credit = page.locator('#credit', { hasText: 'https://doi.org/10.48539/HBM427.CCRP.887, CC BY 4.0' });
+  await credit.waitFor({ state: 'visible', timeout: 20000 });
+  console.log(`# credit: ${await credit.textContent()}`);
+  await screenshot(page, 'credit-vhf');
+  const header = await page.locator('#session').textContent();
+  check(header.endsWith('labour-lot-vhf.json'), `the header still says '${header}'`);
+  await req('load_scenario', { scenario: 'neck-bench.json', session });
+  await page.locator('#credit').waitFor({ state: 'hidden', timeout: 20000 });
+  await page.close();
+}
+
 // The server dies and comes back on the same port: the page reconnects and draws again without
 // a reload (a marker set on the window survives).
 async function resync_after_connection_killed() {
@@ -210,7 +238,7 @@ try {
   browser = await launch();
   failed = await runCases('e2e_viewer', [canvas_renders_and_changes, plots_grow, parameter_round_trip,
     viewer_has_no_controls_and_is_refused, unknown_token_is_refused_in_words, late_joiner_catches_up, push_on_the_head, exports_hold_the_series,
-    scenario_load_from_panel, resync_after_connection_killed]);
+    scenario_load_from_panel, credit_shown_with_the_real_pelvis, resync_after_connection_killed]);
 } catch (e) {
   console.log(`FAIL e2e_viewer/setup: ${e.message}`);
 } finally {

@@ -35,9 +35,20 @@ if have_vhf; then
         --duration 0.01 --out "$tmp/vhf" 2>&1); rc=$?
   if [ $rc -eq 0 ] && [ -s "$tmp/vhf/metrics.csv" ]; then pass vhf_scene_runs_from_any_directory
   else fail vhf_scene_runs_from_any_directory "rc=$rc $out"; fi
+  # what is written from the real pelvis carries the credit its licence asks for; the rest does not
+  doi='https://doi.org/10.48539/HBM427.CCRP.887, CC BY 4.0'
+  "$partus" anatomy --pelvis vhf --out "$tmp/anat-vhf" >/dev/null 2>&1
+  "$partus" anatomy --out "$tmp/anat-gyn" >/dev/null 2>&1
+  if grep -qF "$doi" "$tmp/vhf/summary.json" && grep -qF "$doi" "$tmp/anat-vhf/anatomy.json" &&
+     /usr/bin/python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$tmp/anat-vhf/anatomy.json" &&
+     sed -n 2p "$tmp/anat-vhf/hip_bone_L.obj" | grep -qF "$doi" && grep -qF "$doi" "$tmp/anat-vhf/pelvic_floor.obj" &&
+     ! grep -qF "$doi" "$tmp/anat-vhf/fetal_head.obj" && ! grep -q credit "$tmp/anat-gyn/anatomy.json"; then
+    pass vhf_outputs_carry_the_credit
+  else fail vhf_outputs_carry_the_credit "summary, anatomy.json or OBJ without the credit"; fi
 else
-  echo "note: no Visible Human Female mirror, vhf_scene_runs_from_any_directory skipped"
+  echo "note: no Visible Human Female mirror, vhf_scene_runs_from_any_directory and vhf_outputs_carry_the_credit skipped"
   pass vhf_scene_runs_from_any_directory
+  pass vhf_outputs_carry_the_credit
 fi
 
 # check: every problem of a broken file at once, non-zero exit

@@ -45,6 +45,7 @@ async def bones_are_served_as_obj():
         await c.wait_for(lambda: c.scene() is not None, what="scene")
         bodies = {b["name"]: b for b in c.scene()["bodies"]}
         assert bodies["head"]["mesh_url"] is None and bodies["trunk"]["mesh_url"] is None, bodies["head"]
+        assert c.scene()["credit"] is None, "a credit for the procedural pelvis"
         bones = anatomy_counts()
         want = {"pelvis": ["hip_bone_L", "hip_bone_R"], "sacrum": ["sacrum"], "coccyx": ["coccyx"]}
         for body, parts in want.items():
@@ -77,6 +78,8 @@ async def the_visible_human_female_bones_are_served():
         await c.wait_for(lambda: c.scene() is not None, what="scene")
         bodies = {b["name"]: b for b in c.scene()["bodies"]}
         bones = anatomy_counts("vhf", "--decimated")
+        # the licence of the meshes asks for their credit wherever they are shown
+        assert "https://doi.org/10.48539/HBM427.CCRP.887, CC BY 4.0" in (c.scene()["credit"] or ""), c.scene()["credit"]
         want = {"pelvis": ["hip_bone_L", "hip_bone_R"], "sacrum": ["sacrum"], "coccyx": ["coccyx"]}
         for body, parts in want.items():
             status, text = d.http(bodies[body]["mesh_url"])

@@ -206,6 +206,11 @@ function setScene(desc) {
   state.startRotation = null;
   plots.setQuantities(quantities);
   view.setScene(desc);
+  // a scenario loaded into the session since the page joined it names itself here too
+  if (desc.session === state.session) $('session').textContent = `session ${desc.session}: ${desc.scenario}`;
+  // the licence of the anatomy drawn (the Visible Human Female pelvis) asks for its credit
+  $('credit').textContent = desc.credit || '';
+  $('credit').hidden = !desc.credit;
   if (panel) panel.setBodies((desc.bodies || []).filter((b) => !b.fixed).map((b) => b.name));
 }
 

@@ -168,6 +168,13 @@ int pt_pelvimetry_preset_load(const char *path, const char *name, pt_pelvimetry 
  * Returns 0, or a negative PT_E code with a message in err; *out is then zeroed. */
 int pt_anatomy_pelvis_procedural(const pt_pelvimetry *p, pt_pelvis *out, char *err, size_t errsz);
 
+/* The credit the Visible Human Female pelvis's licence (CC BY 4.0) asks of anything that ships or
+ * shows its meshes, or meshes made from them. */
+#define PT_VHF_CREDIT                                                                                   \
+    "Pelvis: Kristen Browne, Heidi Schlehlein, \"3D Reference Organ for Pelvis, Female v1.2\", HuBMAP, " \
+    "2022, https://doi.org/10.48539/HBM427.CCRP.887, CC BY 4.0; from the Visible Human Project of the "  \
+    "U.S. National Library of Medicine"
+
 /* Loads the Visible Human Female pelvis from dir: the four OBJ parts (decimated: the *_12k.obj
  * versions) when present, otherwise the public release VH_F_Pelvis.glb. Decimated without the
  * *_12k.obj parts, the full meshes are decimated here (the hip bones and sacrum to those parts'

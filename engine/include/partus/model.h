@@ -137,6 +137,9 @@ typedef struct pt_model {
                                NULL when the scenario has no contact section */
     struct pt_tissue_model *tissues; /* soft tissues (engine/src/tissue_model.h), NULL when none */
 
+    const char *credit;     /* the attribution the scene's anatomy asks for (PT_VHF_CREDIT when it
+                               uses the Visible Human Female pelvis), or NULL */
+
     size_t arena_size;      /* bytes of scratch that pt_step may use */
     unsigned long long layout_hash; /* identifies the state layout for snapshots */
 } pt_model;
