@@ -3,6 +3,7 @@
 #include "tissue_model.h"
 #include "contact_force.h"
 #include "tissue_attach.h"
+#include "tissue_overlap.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -57,6 +58,7 @@ int tissue_compile(const pt_model *m, const spec_tissue *s, int ntissue, anat_pe
             goto fail;
         tm->ntissue++;
         tissue_attach_resolve(m, t);
+        if (tissue_check_start(m, t, err, errsz) < 0) goto fail;
         /* In a step each substep is its own advance, so each pays for starting a thread team;
          * below this size that costs more than the second thread saves. */
         if (t->tled.parallel_min_elems < TISSUE_PARALLEL_MIN_ELEMS) t->tled.parallel_min_elems = TISSUE_PARALLEL_MIN_ELEMS;

@@ -517,6 +517,65 @@ static void a_blow_on_the_demo_block_leaves_it_running(void)
     pt_model_free(m);
 }
 
+/* A tissue that starts inside a body it touches is refused when the scene is compiled, with the
+ * body, the nodes and the depth: projected out all at once in the first step, the cervix ring
+ * generated around the gynecoid inlet, 13 mm into the default fetal head, was stretched 79 times
+ * over with 26 elements inverted, and every later step was refused. The sphere on the block
+ * started 10 mm into it is refused; 0.5 mm into it, within the millimetre the first step may
+ * move a node, it compiles; so does the labour scene with the sacrospinous ligaments. */
+static void a_tissue_that_starts_inside_a_body_is_refused(void)
+{
+    const double depth[2] = {0.010, 0.0005};
+    for (int k = 0; k < 2; k++) {
+        char json[2048], err[1024] = "";
+        snprintf(json, sizeof json,
+                 "{\"name\": \"overlap\", \"time_step_s\": 0.001, \"gravity\": true,"
+                 " \"bodies\": [{\"name\": \"ball\", \"mass_kg\": 1, \"position_m\": [0, %.6f, 0],"
+                 "  \"shape\": {\"type\": \"sphere\", \"size_m\": [%g, 0, 0]}}],"
+                 " \"tissues\": [{\"name\": \"block\", \"box\": {\"lo_m\": [-0.06, 0, -0.06], \"hi_m\": [0.06, %g, 0.06],"
+                 "  \"cells\": [8, 3, 8]}, \"fix_plane\": {\"normal\": [0, 1, 0], \"offset_m\": 0}}]}",
+                 TOP + R - depth[k], R, TOP);
+        pt_spec *sp = pt_spec_parse(json, strlen(json), err, sizeof err);
+        pt_model *m = sp ? pt_compile(sp, err, sizeof err) : NULL;
+        pt_spec_free(sp);
+        printf("the sphere %.1f mm into the block: %s\n", 1000 * depth[k], m ? "compiled" : err);
+        if (k == 0) {
+            CHECK(m == NULL);
+            CHECK_MSG(strstr(err, "tissue 'block'") && strstr(err, "inside body 'ball'") && strstr(err, "10.0 mm deep"),
+                      "%s", err);
+        } else {
+            CHECK_MSG(m != NULL, "%s", err);
+        }
+        pt_model_free(m);
+    }
+    const char *kinds[2] = {"cervix", "sacrospinous"};
+    for (int k = 0; k < 2; k++) {
+        char *text = scene_text("assets/scenarios/labour-lot.json"), err[1024] = "";
+        if (!text) return;
+        static char json[1 << 16];
+        const char *at = strstr(text, "\"tissues\": [");
+        CHECK(at != NULL);
+        if (!at) return;
+        int head = (int)(at - text) + (int)strlen("\"tissues\": [");
+        snprintf(json, sizeof json,
+                 "%.*s{\"name\": \"%s\", \"anatomy\": {\"kind\": \"%s\", \"pelvis\": \"gynecoid\", \"resolution\": "
+                 "\"coarse\"}, \"target_dt_s\": 0.002, \"mass_scaling\": \"selective\", \"contact_bodies\": [\"head\", "
+                 "\"trunk\"]}, %s",
+                 head, text, kinds[k], kinds[k], text + head);
+        pt_spec *sp = pt_spec_parse(json, strlen(json), err, sizeof err);
+        pt_model *m = sp ? pt_compile(sp, err, sizeof err) : NULL;
+        pt_spec_free(sp);
+        printf("labour-lot with the %s: %s\n", kinds[k], m ? "compiled" : err);
+        if (k == 0) {
+            CHECK(m == NULL);
+            CHECK_MSG(strstr(err, "tissue 'cervix'") && strstr(err, "inside body 'head'"), "%s", err);
+        } else {
+            CHECK_MSG(m != NULL, "%s", err);
+        }
+        pt_model_free(m);
+    }
+}
+
 CHECK_MAIN("tissue_scene", CASE(rests_on_the_tissue_like_the_second_method), CASE(mass_scaling_keeps_the_rest),
            CASE(threads_snapshot_and_runtime_material), CASE(an_inverting_step_is_rolled_back),
            CASE(a_sphere_stopped_by_a_crushing_push_is_pushed_back_out),
@@ -524,4 +583,4 @@ CHECK_MAIN("tissue_scene", CASE(rests_on_the_tissue_like_the_second_method), CAS
            CASE(a_layer_pinched_against_bone_yields_and_recovers),
            CASE(a_failed_tissue_advance_is_restored_by_the_step),
            CASE(a_block_left_inverted_recovers), CASE(a_stiffening_block_keeps_a_stable_substep),
-           CASE(a_blow_on_the_demo_block_leaves_it_running))
+           CASE(a_blow_on_the_demo_block_leaves_it_running), CASE(a_tissue_that_starts_inside_a_body_is_refused))
