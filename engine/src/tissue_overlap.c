@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "contact_tissue.h"
+#include "tissue_step.h"
 
 int tissue_check_start(const pt_model *m, const pt_tissue *t, char *err, size_t errsz)
 {
@@ -23,14 +24,8 @@ int tissue_check_start(const pt_model *m, const pt_tissue *t, char *err, size_t 
     int rc = 0;
     for (int j = 0; j < t->nbody && !rc; j++) {
         int b = t->body[j];
-        pt_quat q = ptu_q_load(&m->body_quat0[4 * b]);
-        pt_vec3 com = ptu_v3_load(&m->body_pos0[3 * b]);
-        pt_tissue_body tb;
-        memset(&tb, 0, sizeof tb);
-        tb.convex = &t->convex[j];
-        tb.quat = ptu_q_mul(q, ptu_q_load(&m->body_shape_quat[4 * b]));
-        tb.pos = ptu_v3_sub(com, ptu_q_rotate(q, ptu_v3_load(&m->body_com[3 * b])));
-        tb.motion.pos = com;
+        pt_tissue_body tb =
+            tissue_body_posed(m, t, j, ptu_v3_load(&m->body_pos0[3 * b]), ptu_q_load(&m->body_quat0[4 * b]));
         memcpy(x, tl->x0, sizeof(double) * n3);
         pt_tissue_contact_params p = {0};
         pt_wrench w = {{0, 0, 0}, {0, 0, 0}};

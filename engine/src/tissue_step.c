@@ -116,6 +116,18 @@ static void pose_at(const pt_model *m, const pt_data *d, int b, const double *po
     *q = ptu_q_integrate(ptu_q_load(p0 + 3), ptu_v3_load(&d->body_angvel[3 * b]), frac * m->dt);
 }
 
+pt_tissue_body tissue_body_posed(const pt_model *m, const pt_tissue *t, int j, pt_vec3 com, pt_quat q)
+{
+    int b = t->body[j];
+    pt_tissue_body tb;
+    memset(&tb, 0, sizeof tb);
+    tb.convex = &t->convex[j];
+    tb.quat = ptu_q_mul(q, ptu_q_load(&m->body_shape_quat[4 * b]));
+    tb.pos = ptu_v3_sub(com, ptu_q_rotate(q, ptu_v3_load(&m->body_com[3 * b])));
+    tb.motion.pos = com;
+    return tb;
+}
+
 /* Body b as the tissue sees it a fraction frac through the step. */
 static pt_tissue_body body_at(const pt_model *m, const pt_data *d, const pt_tissue *t, int j, const double *pose0,
                               double frac)
@@ -124,12 +136,7 @@ static pt_tissue_body body_at(const pt_model *m, const pt_data *d, const pt_tiss
     pt_vec3 com;
     pt_quat q;
     pose_at(m, d, b, pose0, frac, &com, &q);
-    pt_tissue_body tb;
-    memset(&tb, 0, sizeof tb);
-    tb.convex = &t->convex[j];
-    tb.quat = ptu_q_mul(q, ptu_q_load(&m->body_shape_quat[4 * b]));
-    tb.pos = ptu_v3_sub(com, ptu_q_rotate(q, ptu_v3_load(&m->body_com[3 * b])));
-    tb.motion.pos = com;
+    pt_tissue_body tb = tissue_body_posed(m, t, j, com, q);
     tb.motion.vel = ptu_v3_load(&d->body_vel[3 * b]);
     tb.motion.angvel = ptu_v3_load(&d->body_angvel[3 * b]);
     return tb;

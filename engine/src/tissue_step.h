@@ -7,7 +7,9 @@
 #ifndef PARTUS_TISSUE_STEP_H
 #define PARTUS_TISSUE_STEP_H
 
+#include "contact_tissue.h"
 #include "rigid_system.h"
+#include "tissue_model.h"
 
 /* Adds the tissue wrenches of the last step and the carried nodal mass to the system. */
 void tissue_couple(rigid_system *s);
@@ -31,6 +33,10 @@ enum { TISSUE_NO_CONTACT = 0, TISSUE_CONTACT = 1, TISSUE_CONTACT_YIELDING = 2, T
  * start of the step, or -1 when a value blew up (for either, the caller rolls the whole step
  * back). No allocation. */
 int tissue_advance(const pt_model *m, pt_data *d, const double *pose0, int contact);
+
+/* The j-th body tissue t touches, as the projection sees it, with its centre of mass at com and
+ * its frame turned by q, at rest (no surface velocity). */
+pt_tissue_body tissue_body_posed(const pt_model *m, const pt_tissue *t, int j, pt_vec3 com, pt_quat q);
 
 /* Stops (zero velocity) every tissue node and every body a tissue touches: the recovery after a
  * rolled-back step. */
