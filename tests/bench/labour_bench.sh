@@ -21,6 +21,11 @@
 #   labour.fetal_axis_full.wall_to_head_born_s
 #   labour.fetal_axis_full.substeps_per_step  the levator's substeps over the scene's steps
 #   labour.fetal_axis_full.warnings           refused steps (0 expected)
+#   labour.all_tissues.rtf         labour-lot-all-tissues (levator, sacrospinous ligaments and
+#                                  cervix) over its first 200 s on all threads
+#   labour.all_tissues.head_born_s, labour.all_tissues.delivered_s, labour.all_tissues.warnings
+#   labour.all_tissues_full.*      the same with all three tissues at the full resolution
+#                                  (19,008, 8,640 and 11,520 tetrahedra)
 #   labour.vhf.rtf                 labour-lot-vhf (the default scene in the Visible Human Female
 #                                  pelvis, coarse) over its first 200 s, when the anatomy is there
 #   labour.vhf.head_born_s, labour.vhf.delivered_s, labour.vhf.warnings
@@ -82,11 +87,10 @@ print("labour.fetal_axis_full.wall_to_head_born_s", born[0] / rtf if born and rt
 print("labour.fetal_axis_full.substeps_per_step", s["tissues"][0]["substeps"] / s["steps"])
 print("labour.fetal_axis_full.warnings", s["warnings"])
 PY
-if "$build/partus" check "$root/assets/scenarios/labour-lot-vhf.json" >/dev/null 2>&1; then
-  sed 's/"resolution": "coarse"/"resolution": "full"/' "$root/assets/scenarios/labour-lot-vhf.json" >"$dir/vhf_full.json"
-  for run in vhf:"$root/assets/scenarios/labour-lot-vhf.json" vhf_full:"$dir/vhf_full.json"; do
-    PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "${run#*:}" --duration 200 --out "$dir/${run%%:*}" >/dev/null
-    /usr/bin/python3 - "$dir/${run%%:*}" "labour.${run%%:*}" <<'PY'
+# scene_keys NAME FILE: FILE run for 200 s, its keys labour.NAME.*
+scene_keys() {
+  PARTUS_DATA_DIR="$root/assets/data" "$build/partus" run "$2" --duration 200 --out "$dir/$1" >/dev/null
+  /usr/bin/python3 - "$dir/$1" "labour.$1" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1] + "/summary.json"))
 ev = json.load(open(sys.argv[1] + "/events.json"))["events"]
@@ -96,7 +100,14 @@ print(sys.argv[2] + ".head_born_s", first("head born"))
 print(sys.argv[2] + ".delivered_s", first("expulsion"))
 print(sys.argv[2] + ".warnings", s["warnings"])
 PY
-  done
+}
+sed 's/"resolution": "coarse"/"resolution": "full"/' "$root/assets/scenarios/labour-lot-all-tissues.json" >"$dir/all_full.json"
+scene_keys all_tissues "$root/assets/scenarios/labour-lot-all-tissues.json"
+scene_keys all_tissues_full "$dir/all_full.json"
+if "$build/partus" check "$root/assets/scenarios/labour-lot-vhf.json" >/dev/null 2>&1; then
+  sed 's/"resolution": "coarse"/"resolution": "full"/' "$root/assets/scenarios/labour-lot-vhf.json" >"$dir/vhf_full.json"
+  scene_keys vhf "$root/assets/scenarios/labour-lot-vhf.json"
+  scene_keys vhf_full "$dir/vhf_full.json"
 else
   echo "labour_bench: no Visible Human Female mirror, labour.vhf*.* skipped" >&2
 fi
