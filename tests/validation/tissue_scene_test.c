@@ -483,7 +483,7 @@ static void a_body_on_bone_flattens_the_tissue_held_there_without_stalling(void)
  * head back up and it settles where it settles unstruck. Checked against the same scene without
  * the blow: at 6.5 s the head rests within 0.05 mm of it, no step is refused after 2.5 s and no
  * element is left inverted. When the relaxation was refused as a crush too, the head stayed
- * 2 cm deep in the block and every step from the blow on was refused (9,975 and 9,992 of the
+ * 37 mm deep in the 40 mm block and every step from the blow on was refused (9,975 and 9,992 of the
  * 10,000). */
 static void a_blow_on_the_demo_block_leaves_it_running(void)
 {
