@@ -2,7 +2,6 @@
  * metric and keeps the topology, so a closed, manifold part stays one. */
 #include "anatomy_decimate.h"
 
-#include <math.h>
 #include <meshoptimizer.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,7 +11,8 @@
 #include "trimesh.h"
 
 /* Deviation allowed, relative to the mesh's extent: never the limit for the budgets used here
- * (the pelvis's parts reach theirs at under 0.2% of it), so the triangle count decides. */
+ * (the pelvis's parts reach theirs 0.4 to 0.6 mm off, under 0.5% of it), so the triangle count
+ * decides. */
 #define DECIMATE_MAX_RELATIVE_ERROR 0.05f
 
 typedef struct {
@@ -58,13 +58,10 @@ static size_t drop_twins(unsigned *idx, size_t ni)
     return 3 * kept;
 }
 
-int anat_decimate(pt_trimesh *mesh, int target_tri, double *error_m, char *err, size_t errsz)
+int anat_decimate(pt_trimesh *mesh, int target_tri, char *err, size_t errsz)
 {
     if (target_tri < 4) return ptu_fail(err, errsz, PT_EINVAL, "decimate: a budget of %d triangles is too small", target_tri);
-    if (mesh->ntri <= target_tri) {
-        if (error_m) *error_m = 0;
-        return 0;
-    }
+    if (mesh->ntri <= target_tri) return 0;
     size_t nv = (size_t)mesh->nvert, ni = 3 * (size_t)mesh->ntri;
     float *pos = malloc(sizeof(float) * 3 * nv);
     unsigned *idx = malloc(sizeof(unsigned) * ni), *out = malloc(sizeof(unsigned) * ni);
@@ -76,16 +73,10 @@ int anat_decimate(pt_trimesh *mesh, int target_tri, double *error_m, char *err, 
         rc = ptu_fail(err, errsz, PT_ENOMEM, "decimate: out of memory");
         goto done;
     }
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (size_t i = 0; i < 3 * nv; i++) {
-        pos[i] = (float)mesh->vert[i];
-        lo[i % 3] = fmin(lo[i % 3], mesh->vert[i]);
-        hi[i % 3] = fmax(hi[i % 3], mesh->vert[i]);
-    }
+    for (size_t i = 0; i < 3 * nv; i++) pos[i] = (float)mesh->vert[i];
     for (size_t i = 0; i < ni; i++) idx[i] = (unsigned)mesh->tri[i];
-    float rel = 0;
     size_t kept = meshopt_simplify(out, idx, ni, pos, nv, 3 * sizeof(float), 3 * (size_t)target_tri,
-                                   DECIMATE_MAX_RELATIVE_ERROR, 0, &rel);
+                                   DECIMATE_MAX_RELATIVE_ERROR, 0, NULL);
     kept = drop_twins(out, kept);
     if (kept / 3 < (size_t)(0.9 * target_tri) || kept / 3 > (size_t)target_tri) {
         rc = ptu_fail(err, errsz, PT_EINVAL, "decimate: %zu triangles reached, where %d were asked for", kept / 3,
@@ -108,11 +99,6 @@ int anat_decimate(pt_trimesh *mesh, int target_tri, double *error_m, char *err, 
     }
     ptu_trimesh_free(mesh);
     *mesh = next;
-    if (error_m) {
-        double extent = 0;
-        for (int d = 0; d < 3; d++) extent = fmax(extent, hi[d] - lo[d]);
-        *error_m = rel * extent;
-    }
 done:
     free(pos);
     free(idx);

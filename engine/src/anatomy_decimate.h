@@ -9,9 +9,8 @@
 #include "partus/anatomy.h"
 
 /* Replaces mesh by a decimation with at most target_tri triangles (and no fewer than 0.9 of
- * them) that keeps its topology: a closed mesh stays closed. *error_m, when not NULL, gets the
- * simplifier's estimate of the largest deviation (m). Returns 0 or a negative PT_ code with a
- * message; on failure mesh is unchanged. */
-int anat_decimate(pt_trimesh *mesh, int target_tri, double *error_m, char *err, size_t errsz);
+ * them) that keeps its topology: a closed mesh stays closed. Returns 0 or a negative PT_ code
+ * with a message; on failure mesh is unchanged. */
+int anat_decimate(pt_trimesh *mesh, int target_tri, char *err, size_t errsz);
 
 #endif

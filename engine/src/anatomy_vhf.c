@@ -95,7 +95,7 @@ static int load_objs(const char *dir, const char *suffix, pt_pelvis *pv, int *rc
 static int decimate_bones(pt_pelvis *pv, char *err, size_t errsz)
 {
     for (int b = 0; b < PTT_PELVIS_NBONE; b++) {
-        int rc = anat_decimate(pv->bone[b], decimated_triangles[b], NULL, err, errsz);
+        int rc = anat_decimate(pv->bone[b], decimated_triangles[b], err, errsz);
         if (rc) return rc;
     }
     return 0;
