@@ -30,17 +30,12 @@ static int key_cmp(const void *pa, const void *pb)
 
 /* Drops every triangle that has a twin on the same three corners: a collapse may fold a thin
  * part of the surface into a fin of two triangles back to back, which encloses nothing and
- * leaves its edges shared four times. Returns the index count left. */
-static size_t drop_twins(unsigned *idx, size_t ni)
+ * leaves its edges shared four times. key and twin: room for ni / 3 entries. Returns the index
+ * count left. */
+static size_t drop_twins(unsigned *idx, size_t ni, tri_key *key, unsigned char *twin)
 {
     size_t nt = ni / 3, kept = 0;
-    tri_key *key = malloc(sizeof *key * (nt ? nt : 1));
-    unsigned char *twin = calloc(nt ? nt : 1, 1);
-    if (!key || !twin) {
-        free(key);
-        free(twin);
-        return ni;
-    }
+    memset(twin, 0, nt);
     for (size_t t = 0; t < nt; t++) {
         unsigned a = idx[3 * t], b = idx[3 * t + 1], c = idx[3 * t + 2], x;
         if (a > b) x = a, a = b, b = x;
@@ -53,8 +48,6 @@ static size_t drop_twins(unsigned *idx, size_t ni)
         if (!memcmp(key[t].v, key[t - 1].v, sizeof key[t].v)) twin[key[t].at / 3] = twin[key[t - 1].at / 3] = 1;
     for (size_t t = 0; t < nt; t++)
         if (!twin[t]) memmove(&idx[3 * kept++], &idx[3 * t], 3 * sizeof *idx);
-    free(key);
-    free(twin);
     return 3 * kept;
 }
 
@@ -68,8 +61,10 @@ int anat_decimate(pt_trimesh *mesh, int target_tri, char *err, size_t errsz)
     int *remap = malloc(sizeof(int) * nv);
     double *vert = malloc(sizeof(double) * 3 * nv);
     int *tri = malloc(sizeof(int) * ni);
+    tri_key *key = malloc(sizeof *key * (ni / 3));
+    unsigned char *twin = malloc(ni / 3);
     int rc = 0;
-    if (!pos || !idx || !out || !remap || !vert || !tri) {
+    if (!pos || !idx || !out || !remap || !vert || !tri || !key || !twin) {
         rc = ptu_fail(err, errsz, PT_ENOMEM, "decimate: out of memory");
         goto done;
     }
@@ -77,7 +72,7 @@ int anat_decimate(pt_trimesh *mesh, int target_tri, char *err, size_t errsz)
     for (size_t i = 0; i < ni; i++) idx[i] = (unsigned)mesh->tri[i];
     size_t kept = meshopt_simplify(out, idx, ni, pos, nv, 3 * sizeof(float), 3 * (size_t)target_tri,
                                    DECIMATE_MAX_RELATIVE_ERROR, 0, NULL);
-    kept = drop_twins(out, kept);
+    kept = drop_twins(out, kept, key, twin);
     if (kept / 3 < (size_t)(0.9 * target_tri) || kept / 3 > (size_t)target_tri) {
         rc = ptu_fail(err, errsz, PT_EINVAL, "decimate: %zu triangles reached, where %d were asked for", kept / 3,
                       target_tri);
@@ -106,5 +101,7 @@ done:
     free(remap);
     free(vert);
     free(tri);
+    free(key);
+    free(twin);
     return rc;
 }
