@@ -5,7 +5,6 @@
  * the release GLB alone and from the 12k-triangle parts, the decimated pelvis from the GLB alone
  * (decimated by the engine), and errors for a missing directory. */
 #include <jansson.h>
-#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +13,7 @@
 
 #include "anatomy_mesh.h"
 #include "check.h"
+#include "release_dir.h"
 #include "partus/anatomy.h"
 #include "partus/error.h"
 
@@ -119,16 +119,9 @@ static void vhf_pelvimetry(void)
 /* The release GLB alone (in a directory of its own) gives the same pelvis as the OBJ parts. */
 static void vhf_from_glb_alone(void)
 {
-    char buf[1024], src[1200], tmpl[] = "/tmp/partus-vhf-XXXXXX", dst[1200];
+    char buf[1024], tmpl[] = "/tmp/partus-vhf-XXXXXX";
     const char *dir = mirror(buf, sizeof buf);
-    if (!dir) return;
-    CHECK(mkdtemp(tmpl) != NULL);
-    snprintf(src, sizeof src, "%s/VH_F_Pelvis.glb", dir);
-    snprintf(dst, sizeof dst, "%s/VH_F_Pelvis.glb", tmpl);
-    /* the link lives in /tmp: it must name the mirror by an absolute path */
-    char real[PATH_MAX];
-    CHECK(realpath(src, real) != NULL);
-    CHECK_EQ_INT(symlink(real, dst), 0);
+    if (!dir || release_dir_make(tmpl, dir) != 0) return;
     pt_pelvis a, b;
     char err[256] = "";
     CHECK_EQ_INT(pt_anatomy_pelvis_vhf(tmpl, 0, &a, err, sizeof err), 0);
@@ -174,8 +167,7 @@ static void vhf_from_glb_alone(void)
     }
     pt_anatomy_pelvis_free(&a);
     pt_anatomy_pelvis_free(&b);
-    unlink(dst);
-    rmdir(tmpl);
+    release_dir_remove(tmpl);
 }
 
 static void vhf_missing_directory(void)

@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "partus/anatomy.h"
+#include "release_dir.h"
 #include "scene.h"
 
 #define SCENE "assets/scenarios/labour-lot-vhf.json"
@@ -159,13 +160,9 @@ static void in_rot_the_head_is_born_and_the_trunk_delivered(void) { delivered(1)
  * coccyx, whose tip the decimation cut. */
 static void from_the_release_glb_alone_the_scene_keeps_its_outcome(void)
 {
-    char buf[1024], src[1200], dst[1200], real[4096], tmpl[] = "/tmp/partus-vhf-glb-XXXXXX";
-    if (!have_mirror()) return;
-    const char *dir = pt_anatomy_dir(getenv("PARTUS_ROOT"), buf, sizeof buf);
-    snprintf(src, sizeof src, "%s/VH_F_Pelvis.glb", dir);
-    CHECK(mkdtemp(tmpl) != NULL && realpath(src, real) != NULL);
-    snprintf(dst, sizeof dst, "%s/VH_F_Pelvis.glb", tmpl);
-    CHECK_EQ_INT(symlink(real, dst), 0);
+    char buf[1024], tmpl[] = "/tmp/partus-vhf-glb-XXXXXX";
+    if (!have_mirror() || release_dir_make(tmpl, pt_anatomy_dir(getenv("PARTUS_ROOT"), buf, sizeof buf)) != 0)
+        return;
     outcome mirror, release;
     const char *before = getenv("PARTUS_ANATOMY_DIR");
     char *saved = before ? strdup(before) : NULL;
@@ -174,8 +171,7 @@ static void from_the_release_glb_alone_the_scene_keeps_its_outcome(void)
     if (saved) setenv("PARTUS_ANATOMY_DIR", saved, 1);
     else unsetenv("PARTUS_ANATOMY_DIR");
     free(saved);
-    unlink(dst);
-    rmdir(tmpl);
+    release_dir_remove(tmpl);
     if (rc != 0 || run(0, " from the mirror's 12k parts", &mirror) != 0) return;
     check_in_order(&release);
     for (int k = 0; k < NORDER; k++)
